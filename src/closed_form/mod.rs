@@ -1,0 +1,6 @@
+//! Exact solutions the solvers are verified against (DESIGN.md §5).
+//!
+//! Kept in the library, not only in tests, so users can check their own grids and
+//! devices against them.
+
+pub mod plate;

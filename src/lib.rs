@@ -1,0 +1,13 @@
+//! microjet — a reproducibility suite and design tool for piezo-driven microjet
+//! actuators, after Lockerby & Carpenter, "Modeling and Design of Microjet Actuators"
+//! (AIAA Journal).
+//!
+//! Layout: [`model`] is the physics core (plate, cavity, orifice, coupled actuator);
+//! [`closed_form`] holds exact solutions used to verify it. Sinks (plots, reports)
+//! depend on the core, never the reverse.
+
+pub mod closed_form;
+pub mod demands;
+pub mod error;
+pub mod model;
+pub mod theory;

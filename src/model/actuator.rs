@@ -1,0 +1,337 @@
+//! The coupled actuator: diaphragm + PZT, cavity and orifice advanced together.
+//!
+//! One step n → n+1 (Δt fixed):
+//! 1. the plate's unloaded response is formed once ([`PlateStepper::begin_step`]);
+//! 2. the end-of-step cavity pressure P is found by a predictor–corrector on the
+//!    scalar residual r(P) = kT·M(P)/V(P) − P: the predictor extrapolates P linearly,
+//!    each corrector evaluation runs the plate (affine in P, O(1)) and a trial orifice
+//!    step, and a secant update converges in 2–4 evaluations;
+//! 3. the orifice and plate commit, M^{n+1} = M^n − Δt(ṁ^n + ṁ^{n+1})/2 and
+//!    P^{n+1} = kT·M^{n+1}/V^{n+1}.
+//! All three parts are second order in time, and mass is conserved to round-off.
+//!
+//! The jet velocity Ū reported is the cross-section mean of the *outlet* velocity u₂
+//! (Eq. 10), the velocity the jet leaves with; the inlet mean Ū₁ is reported too.
+//!
+//! Environments: `Coupled` (the actuator), `Vacuum` (P_c held at P_a, no orifice: the
+//! bare plate of Fig. 2) and `RigidDiaphragm` (cavity + orifice only: the Helmholtz
+//! resonator of Eqs. 13–21).
+
+use crate::error::{ModelError, Result, require_grid, require_positive};
+use crate::model::cavity::CavityState;
+use crate::model::device::{Device, Warning};
+use crate::model::drive::Waveform;
+use crate::model::orifice::{Orifice, OrificeStepInput};
+use crate::model::plate::{Plate, PlateStepper};
+
+/// Which subsystems take part.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Environment {
+    /// Plate, cavity and orifice coupled.
+    Coupled,
+    /// The plate alone, with the cavity pressure held at ambient.
+    Vacuum,
+    /// Cavity and orifice with a motionless diaphragm.
+    RigidDiaphragm,
+}
+
+/// Numerical settings of a simulation.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SimulationConfig {
+    /// Time step Δt, s.
+    pub dt: f64,
+    /// Radial nodes of the plate, N_d.
+    pub diaphragm_nodes: usize,
+    /// Radial nodes of the orifice, N_o.
+    pub orifice_nodes: usize,
+    /// Which subsystems take part.
+    pub environment: Environment,
+    /// Keep the two compressibility terms of Eq. 11.
+    pub compressible_terms: bool,
+    /// Initial cavity pressure, Pa (None: ambient). A free Helmholtz oscillation
+    /// starts from a pressure jump.
+    pub initial_cavity_pressure: Option<f64>,
+}
+
+impl SimulationConfig {
+    /// The paper's resolution: ~20 points in the plate and the orifice.
+    pub fn new(dt: f64) -> SimulationConfig {
+        SimulationConfig {
+            dt,
+            diaphragm_nodes: 20,
+            orifice_nodes: 20,
+            environment: Environment::Coupled,
+            compressible_terms: true,
+            initial_cavity_pressure: None,
+        }
+    }
+}
+
+/// Everything observable after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct Sample {
+    /// Time, s.
+    pub time: f64,
+    /// Drive voltage, V.
+    pub voltage: f64,
+    /// Jet velocity Ū: cross-section mean of the outlet velocity u₂ (Eq. 10), m/s.
+    pub jet_velocity: f64,
+    /// Cross-section mean of the inlet velocity u₁, m/s.
+    pub inlet_velocity: f64,
+    /// Centre deflection w(0), m.
+    pub centre_deflection: f64,
+    /// Mean deflection w̄ = ΔV/(πR_d²), m.
+    pub mean_deflection: f64,
+    /// Swept volume ΔV, m³.
+    pub swept_volume: f64,
+    /// Rate of swept volume dΔV/dt over the last step, m³/s.
+    pub swept_volume_rate: f64,
+    /// Cavity pressure P_c, Pa.
+    pub cavity_pressure: f64,
+    /// Cavity density ρ_c, kg/m³.
+    pub cavity_density: f64,
+    /// Gas mass in the cavity M, kg.
+    pub cavity_mass: f64,
+    /// Mass flow out of the cavity ṁ (inlet), kg/s.
+    pub mass_flow: f64,
+}
+
+/// Receives every sample of a run (and the actuator, for profiles).
+pub trait Observer {
+    /// Called after each step.
+    fn observe(&mut self, sample: &Sample, actuator: &Actuator);
+}
+
+impl<F: FnMut(&Sample, &Actuator)> Observer for F {
+    fn observe(&mut self, sample: &Sample, actuator: &Actuator) {
+        self(sample, actuator)
+    }
+}
+
+/// Tolerance of the pressure iteration, relative to ambient pressure.
+const PRESSURE_TOLERANCE: f64 = 1e-13;
+/// Corrector evaluations allowed per step before the step is declared diverged.
+const MAX_CORRECTIONS: usize = 30;
+
+/// The coupled actuator simulation.
+#[derive(Debug, Clone)]
+pub struct Actuator {
+    device: Device,
+    config: SimulationConfig,
+    plate: PlateStepper,
+    orifice: Option<Orifice>,
+    rest_volume: f64,
+    cavity: CavityState,
+    previous_pressure: f64,
+    mass_flow: f64,
+    sample: Sample,
+    steps: u64,
+    warnings: Vec<Warning>,
+}
+
+impl Actuator {
+    /// Builds the simulation at rest (cavity at `initial_cavity_pressure` or ambient).
+    pub fn new(device: Device, config: SimulationConfig) -> Result<Actuator> {
+        device.validate()?;
+        require_positive("time_step", config.dt)?;
+        require_grid("orifice_nodes", config.orifice_nodes, 3, 100_000)?;
+        let plate = PlateStepper::new(Plate::new(device.plate_spec(config.diaphragm_nodes))?, config.dt)?;
+        let orifice = match config.environment {
+            Environment::Vacuum => None,
+            _ => {
+                let mut o = Orifice::new(device.orifice, device.air, config.orifice_nodes, config.dt)?;
+                o.set_compressible_terms(config.compressible_terms);
+                Some(o)
+            }
+        };
+        let rest_volume = device.cavity_volume();
+        let p0 = match config.initial_cavity_pressure {
+            Some(p) => require_positive("initial_cavity_pressure", p)?,
+            None => device.air.ambient_pressure,
+        };
+        let cavity = CavityState::at_pressure(p0, rest_volume, &device.air);
+        let warnings = device.warnings();
+        let sample = Sample {
+            cavity_pressure: cavity.pressure,
+            cavity_density: cavity.density,
+            cavity_mass: cavity.mass,
+            ..Sample::default()
+        };
+        Ok(Actuator {
+            device,
+            config,
+            plate,
+            orifice,
+            rest_volume,
+            cavity,
+            previous_pressure: p0,
+            mass_flow: 0.0,
+            sample,
+            steps: 0,
+            warnings,
+        })
+    }
+
+    /// The device simulated.
+    pub fn device(&self) -> &Device {
+        &self.device
+    }
+
+    /// The numerical settings.
+    pub fn config(&self) -> &SimulationConfig {
+        &self.config
+    }
+
+    /// Physical-regime warnings of the device.
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// The latest sample.
+    pub fn sample(&self) -> &Sample {
+        &self.sample
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.sample.time
+    }
+
+    /// The plate stepper (deflection profile, grid).
+    pub fn plate(&self) -> &PlateStepper {
+        &self.plate
+    }
+
+    /// The orifice solver, if the environment has one.
+    pub fn orifice(&self) -> Option<&Orifice> {
+        self.orifice.as_ref()
+    }
+
+    /// Deflection profile: (node radii, w) including the clamped edge, m.
+    pub fn deflection_profile(&self) -> (Vec<f64>, Vec<f64>) {
+        let r = self.plate.plate().grid().nodes.clone();
+        let mut w = self.plate.deflection().to_vec();
+        w.push(0.0);
+        (r, w)
+    }
+
+    /// Advances one step under `drive`.
+    pub fn step(&mut self, drive: &Waveform) -> Result<&Sample> {
+        let dt = self.config.dt;
+        let t0 = self.sample.time;
+        let t1 = t0 + dt;
+        let v_mean = 0.5 * (drive.voltage(t0) + drive.voltage(t1));
+        let air = self.device.air;
+        let pa = air.ambient_pressure;
+        let old = self.cavity;
+        let volume0 = self.sample.swept_volume;
+        let rigid = self.config.environment == Environment::RigidDiaphragm;
+        if !rigid {
+            self.plate.begin_step();
+        }
+        let (new_cavity, pressure_mean, mass_flow, outlet, inlet) = match self.orifice.as_mut() {
+            None => {
+                // Vacuum: both faces of the plate at ambient.
+                (old, 0.0, 0.0, 0.0, 0.0)
+            }
+            Some(orifice) => {
+                let plate = &self.plate;
+                let rest_volume = self.rest_volume;
+                let m_flow0 = self.mass_flow;
+                let mut evaluate = |p_new: f64| {
+                    let pressure_mean = pa - 0.5 * (old.pressure + p_new);
+                    let swept = if rigid { 0.0 } else { plate.trial_swept_volume(pressure_mean, v_mean) };
+                    let volume = rest_volume - swept;
+                    let out = orifice.trial_step(&OrificeStepInput {
+                        inlet_pressure_old: old.pressure,
+                        inlet_pressure_new: p_new,
+                        inlet_density_old: old.density,
+                        inlet_density_new: p_new / air.kt(),
+                    });
+                    let mass = old.mass - 0.5 * dt * (m_flow0 + out.inlet_mass_flow);
+                    let state = CavityState::new(mass, volume, &air);
+                    (state.pressure - p_new, state, pressure_mean, out)
+                };
+                // Predictor: linear extrapolation; correctors: secant on r(P).
+                let mut p0 = 2.0 * old.pressure - self.previous_pressure;
+                let mut eval0 = evaluate(p0);
+                let mut p1 = p0 + eval0.0;
+                let mut eval1 = evaluate(p1);
+                let mut n = 2;
+                while eval1.0.abs() > PRESSURE_TOLERANCE * pa {
+                    if n >= MAX_CORRECTIONS || !eval1.0.is_finite() {
+                        return Err(ModelError::Diverged {
+                            time: t1,
+                            what: format!(
+                                "cavity pressure iteration did not converge (residual {:e} Pa after {n} evaluations)",
+                                eval1.0
+                            ),
+                        });
+                    }
+                    let slope = (eval1.0 - eval0.0) / (p1 - p0);
+                    let p2 = if slope.is_finite() && slope != 0.0 { p1 - eval1.0 / slope } else { p1 + eval1.0 };
+                    p0 = p1;
+                    eval0 = eval1;
+                    p1 = p2;
+                    eval1 = evaluate(p1);
+                    n += 1;
+                }
+                let (_, state, pressure_mean, out) = eval1;
+                orifice.commit();
+                (state, pressure_mean, out.inlet_mass_flow, out.mean_outlet_velocity, out.mean_inlet_velocity)
+            }
+        };
+        if !rigid {
+            self.plate.commit(pressure_mean, v_mean);
+        }
+        if !new_cavity.is_physical() || !new_cavity.pressure.is_finite() {
+            return Err(ModelError::Diverged {
+                time: t1,
+                what: format!(
+                    "non-physical cavity state (mass {:e} kg, volume {:e} m³)",
+                    new_cavity.mass, new_cavity.volume
+                ),
+            });
+        }
+        let w = self.plate.deflection();
+        let swept = if rigid { 0.0 } else { self.plate.plate().swept_volume(w) };
+        let centre = if rigid { 0.0 } else { w[0] };
+        if !(swept.is_finite() && centre.is_finite() && outlet.is_finite()) {
+            return Err(ModelError::Diverged {
+                time: t1,
+                what: "non-finite diaphragm deflection or jet velocity".into(),
+            });
+        }
+        self.previous_pressure = old.pressure;
+        self.cavity = new_cavity;
+        self.mass_flow = mass_flow;
+        self.steps += 1;
+        let area = std::f64::consts::PI * self.device.diaphragm.radius.powi(2);
+        self.sample = Sample {
+            time: self.steps as f64 * dt,
+            voltage: drive.voltage(t1),
+            jet_velocity: outlet,
+            inlet_velocity: inlet,
+            centre_deflection: centre,
+            mean_deflection: swept / area,
+            swept_volume: swept,
+            swept_volume_rate: (swept - volume0) / dt,
+            cavity_pressure: new_cavity.pressure,
+            cavity_density: new_cavity.density,
+            cavity_mass: new_cavity.mass,
+            mass_flow,
+        };
+        Ok(&self.sample)
+    }
+
+    /// Runs until `t_end` (s), calling `observer` after every step.
+    pub fn run(&mut self, drive: &Waveform, t_end: f64, observer: &mut impl Observer) -> Result<()> {
+        drive.validate()?;
+        let steps = ((t_end - self.sample.time) / self.config.dt).round().max(0.0) as u64;
+        for _ in 0..steps {
+            self.step(drive)?;
+            observer.observe(&self.sample, self);
+        }
+        Ok(())
+    }
+}

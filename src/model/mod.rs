@@ -1,0 +1,17 @@
+//! The physics core: the actuator's subsystems and their coupling.
+//!
+//! Diaphragm + PZT plate (`laminate`, `plate`, `banded`, `modal`), cavity (`cavity`),
+//! orifice (`orifice`), the drive (`drive`), the coupled time-stepping driver
+//! (`actuator`) and the device definitions (`device`). Nothing here knows about files,
+//! plots, rerun or egui.
+
+pub mod actuator;
+pub mod air;
+pub mod banded;
+pub mod cavity;
+pub mod device;
+pub mod drive;
+pub mod laminate;
+pub mod modal;
+pub mod orifice;
+pub mod plate;

@@ -1,0 +1,104 @@
+//! Modal analysis of the discretised plate: natural frequencies, mode shapes and the
+//! critical damping of the fundamental mode.
+//!
+//! The lumped mass matrix is diagonal, so K φ = ω² M φ is turned into the symmetric
+//! standard problem (M^{-½} K M^{-½}) ψ = ω² ψ and solved with nalgebra's symmetric
+//! eigen-decomposition. The model is tens to hundreds of nodes: dense is fine here and
+//! it runs once per device, never inside a time loop.
+//!
+//! The structural damping of Eq. 1 is d·ẇ per unit area, so the modal damping of mode j
+//! is c_j = d·φ_jᵀ A φ_j (A the nodal areas); the mode is critically damped when
+//! c_j = 2 ω_j m_j, i.e. at d_crit = 2 ω_j m_j / (φ_jᵀ A φ_j). This is the "critical
+//! level of diaphragm damping" the paper asks of a pressure-jump actuator.
+
+use crate::error::{ModelError, Result};
+use crate::model::plate::Plate;
+use nalgebra::{DMatrix, SymmetricEigen};
+use std::f64::consts::PI;
+
+/// One natural mode of the undamped plate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mode {
+    /// Natural frequency, Hz.
+    pub frequency_hz: f64,
+    /// Mode shape at the grid nodes (edge included, = 0), scaled to unit centre or
+    /// unit maximum deflection, with the largest value positive.
+    pub shape: Vec<f64>,
+    /// Modal mass m_j = φᵀMφ for this normalisation, kg.
+    pub modal_mass: f64,
+    /// Structural damping d that critically damps this mode, N·s/m³.
+    pub critical_damping: f64,
+    /// Damping ratio ζ_j = d / d_crit at the plate's own damping.
+    pub damping_ratio: f64,
+}
+
+/// Natural modes of a plate, lowest first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalAnalysis {
+    /// Node radii of the mode shapes, m.
+    pub radii: Vec<f64>,
+    /// The modes, ascending frequency.
+    pub modes: Vec<Mode>,
+}
+
+impl ModalAnalysis {
+    /// The fundamental mode.
+    pub fn fundamental(&self) -> &Mode {
+        &self.modes[0]
+    }
+}
+
+/// Computes the `count` lowest modes of `plate` (at least 1, at most the unknowns).
+pub fn modal_analysis(plate: &Plate, count: usize) -> Result<ModalAnalysis> {
+    let n = plate.n_free();
+    if count == 0 || count > n {
+        return Err(ModelError::InvalidParameter {
+            name: "mode_count",
+            value: count as f64,
+            allowed: format!("an integer in [1, {n}]"),
+        });
+    }
+    let k = plate.stiffness();
+    let m = plate.mass();
+    let inv_sqrt_m: Vec<f64> = m.iter().map(|x| 1.0 / x.sqrt()).collect();
+    let s = DMatrix::from_fn(n, n, |i, j| k.get(i, j) * inv_sqrt_m[i] * inv_sqrt_m[j]);
+    let eig = SymmetricEigen::new(s);
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+    let area = plate.area();
+    let d = plate.spec().damping;
+    let mut modes = Vec::with_capacity(count);
+    for &j in order.iter().take(count) {
+        let lambda = eig.eigenvalues[j];
+        if !(lambda.is_finite() && lambda > 0.0) {
+            return Err(ModelError::Singular(format!(
+                "plate eigenvalue {lambda:e} is not positive"
+            )));
+        }
+        let omega = lambda.sqrt();
+        let mut shape: Vec<f64> = (0..n).map(|i| eig.eigenvectors[(i, j)] * inv_sqrt_m[i]).collect();
+        let peak = shape
+            .iter()
+            .copied()
+            .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .unwrap_or(1.0);
+        for x in &mut shape {
+            *x /= peak;
+        }
+        let modal_mass: f64 = shape.iter().zip(m).map(|(p, m)| p * p * m).sum();
+        let area_norm: f64 = shape.iter().zip(area).map(|(p, a)| p * p * a).sum();
+        let critical_damping = 2.0 * omega * modal_mass / area_norm;
+        shape.push(0.0);
+        modes.push(Mode {
+            frequency_hz: omega / (2.0 * PI),
+            shape,
+            modal_mass,
+            critical_damping,
+            damping_ratio: d / critical_damping,
+        });
+    }
+    Ok(ModalAnalysis {
+        radii: plate.grid().nodes.clone(),
+        modes,
+    })
+}
