@@ -6,7 +6,9 @@
 //! [`closed_form`] holds exact solutions used to verify it. Sinks (plots, reports)
 //! depend on the core, never the reverse.
 
+pub mod analysis;
 pub mod closed_form;
+pub mod complex;
 pub mod demands;
 pub mod error;
 pub mod model;

@@ -53,14 +53,9 @@ pub const OPTIMAL_VELOCITY_SCALE_EXPONENT: f64 = 1.0 / 3.0;
 /// grow as g^(2/3), not as g.
 pub const ORIFICE_RADIUS_SCALE_EXPONENT: f64 = 2.0 / 3.0;
 
-/// A complex number, for the roots of the auxiliary equation (Eq. 19).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Complex {
-    /// Real part (an oscillation frequency, rad/s).
-    pub re: f64,
-    /// Imaginary part (a decay rate, 1/s, for P ∝ e^{iωt}).
-    pub im: f64,
-}
+/// Roots of Eq. 19 are complex: the real part an oscillation frequency (rad/s), the
+/// imaginary part a decay rate (1/s) for P ∝ e^{iωt}.
+pub use crate::complex::Complex;
 
 /// How the cavity pressure of Eq. 17 returns to ambient.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

@@ -4,3 +4,4 @@
 //! devices against them.
 
 pub mod plate;
+pub mod womersley;

@@ -215,6 +215,25 @@ impl Actuator {
         (r, w)
     }
 
+    /// Replaces the diaphragm state (deflection and velocity at the free nodes, e.g. a
+    /// mode shape for a ring-down). Only meaningful before the first step.
+    pub fn set_diaphragm_state(&mut self, deflection: &[f64], velocity: &[f64]) -> Result<()> {
+        let n = self.plate.deflection().len();
+        if deflection.len() != n || velocity.len() != n {
+            return Err(ModelError::InvalidParameter {
+                name: "diaphragm_state",
+                value: deflection.len() as f64,
+                allowed: format!("{n} values (the free plate nodes)"),
+            });
+        }
+        self.plate.set_state(deflection, velocity);
+        let swept = self.plate.plate().swept_volume(deflection);
+        self.sample.swept_volume = swept;
+        self.sample.centre_deflection = deflection[0];
+        self.sample.mean_deflection = self.plate.plate().mean_deflection(deflection);
+        Ok(())
+    }
+
     /// Advances one step under `drive`.
     pub fn step(&mut self, drive: &Waveform) -> Result<&Sample> {
         let dt = self.config.dt;
