@@ -4,7 +4,9 @@
 //! `microjet::closed_form::plate`, derivation in its module docs), full-coverage PZT,
 //! and second-order convergence in Δr and Δt.
 
-use microjet::closed_form::plate::{CompositeStatic, uniform_fundamental_hz, uniform_static_deflection};
+use microjet::closed_form::plate::{
+    CompositeStatic, uniform_fundamental_hz, uniform_static_deflection,
+};
 use microjet::model::laminate::{Laminate, Material, SectionProperties};
 use microjet::model::modal::modal_analysis;
 use microjet::model::plate::{Plate, PlateSpec, PlateStepper};
@@ -52,7 +54,10 @@ fn assert_second_order(what: &str, errors: &[f64]) {
     let p = orders(errors);
     println!("{what}: errors {errors:?}, observed orders {p:.3?}");
     for o in &p {
-        assert!((1.8..=2.3).contains(o), "{what}: observed order {o} not ≈ 2 ({errors:?})");
+        assert!(
+            (1.8..=2.3).contains(o),
+            "{what}: observed order {o} not ≈ 2 ({errors:?})"
+        );
     }
 }
 
@@ -63,7 +68,10 @@ fn uniform_plate_fundamental_frequency_converges_at_second_order() {
     let mut errors = vec![];
     for n in [21, 41, 81, 161] {
         let plate = Plate::new(spec(n, 0.0)).unwrap();
-        let f = modal_analysis(&plate, 1).unwrap().fundamental().frequency_hz;
+        let f = modal_analysis(&plate, 1)
+            .unwrap()
+            .fundamental()
+            .frequency_hz;
         errors.push((f - exact).abs() / exact);
     }
     // 10.2158 carries six significant digits: the comparison is meaningful to ~1e-6.
@@ -109,12 +117,20 @@ fn composite_errors(pressure: f64, voltage: f64) -> (Vec<f64>, Vec<f64>) {
             .map(|(w, r)| (w - exact.deflection(*r)).abs())
             .fold(0.0, f64::max);
         profile.push(max_err / w0.abs());
-        let vol_err = (plate.swept_volume(&w) - exact.swept_volume()).abs() / exact.swept_volume().abs();
-        println!("N={n}: swept-volume error {vol_err:e}, centre {:e}, max {:e}", centre.last().unwrap(), profile.last().unwrap());
+        let vol_err =
+            (plate.swept_volume(&w) - exact.swept_volume()).abs() / exact.swept_volume().abs();
+        println!(
+            "N={n}: swept-volume error {vol_err:e}, centre {:e}, max {:e}",
+            centre.last().unwrap(),
+            profile.last().unwrap()
+        );
         // The swept volume converges at second order too, with a larger constant from
         // the interface cell: 0.10 % at N = 81, 0.03 % at N = 161 under pressure.
         let vol_tol = if n >= 161 { 1e-3 } else { 1.5e-3 };
-        assert!(n < 81 || vol_err < vol_tol, "swept volume error {vol_err} at N={n}");
+        assert!(
+            n < 81 || vol_err < vol_tol,
+            "swept volume error {vol_err} at N={n}"
+        );
     }
     (centre, profile)
 }
@@ -165,7 +181,14 @@ fn crank_nicolson_is_second_order_in_time() {
     // (an abrupt step rings every mode of the grid, and CN's error for modes with
     // ωΔt ≫ 1 is not in its asymptotic regime).
     let ramp = 0.3e-3;
-    let load = |t: f64| 100.0 * if t < ramp { 0.5 * (1.0 - (std::f64::consts::PI * t / ramp).cos()) } else { 1.0 };
+    let load = |t: f64| {
+        100.0
+            * if t < ramp {
+                0.5 * (1.0 - (std::f64::consts::PI * t / ramp).cos())
+            } else {
+                1.0
+            }
+    };
     for damping in [0.0, 7000.0] {
         let mut s = spec(21, RP);
         s.damping = damping;
@@ -194,15 +217,38 @@ fn invalid_plate_specs_name_the_parameter() {
     let mut s = spec(21, RP);
     s.piezo_radius = 2.0 * RD;
     let e = Plate::new(s).unwrap_err().to_string();
-    assert!(e.contains("piezo_radius") && e.contains("diaphragm_radius"), "{e}");
+    assert!(
+        e.contains("piezo_radius") && e.contains("diaphragm_radius"),
+        "{e}"
+    );
     let mut s = spec(21, RP);
     s.radius = f64::NAN;
-    assert!(Plate::new(s).unwrap_err().to_string().contains("diaphragm_radius"));
+    assert!(
+        Plate::new(s)
+            .unwrap_err()
+            .to_string()
+            .contains("diaphragm_radius")
+    );
     let s = spec(2, RP);
-    assert!(Plate::new(s).unwrap_err().to_string().contains("diaphragm_nodes"));
+    assert!(
+        Plate::new(s)
+            .unwrap_err()
+            .to_string()
+            .contains("diaphragm_nodes")
+    );
     let mut s = spec(21, RP);
     s.damping = -1.0;
-    assert!(Plate::new(s).unwrap_err().to_string().contains("structural_damping"));
+    assert!(
+        Plate::new(s)
+            .unwrap_err()
+            .to_string()
+            .contains("structural_damping")
+    );
     let s = spec(21, RP);
-    assert!(PlateStepper::new(Plate::new(s).unwrap(), 0.0).unwrap_err().to_string().contains("time_step"));
+    assert!(
+        PlateStepper::new(Plate::new(s).unwrap(), 0.0)
+            .unwrap_err()
+            .to_string()
+            .contains("time_step")
+    );
 }

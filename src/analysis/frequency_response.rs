@@ -79,7 +79,10 @@ pub fn steady_response(
     settings: ResponseSettings,
 ) -> Result<ResponsePoint> {
     let mut actuator = Actuator::new(device.clone(), config)?;
-    let drive = Waveform::Sine { amplitude, frequency };
+    let drive = Waveform::Sine {
+        amplitude,
+        frequency,
+    };
     let t_measure = settings.settle_time;
     let t_end = t_measure + settings.periods as f64 / frequency;
     let mut ts = vec![];
@@ -91,18 +94,16 @@ pub fn steady_response(
         if s.time >= t_measure {
             ts.push(s.time);
             centre.push(s.centre_deflection);
-            // The rate over a step is centred at t − Δt/2.
             rate.push(s.swept_volume_rate);
             jet.push(s.jet_velocity);
             jet_max = jet_max.max(s.jet_velocity);
         }
     })?;
     let omega = 2.0 * PI * frequency;
-    let half_step: Vec<f64> = ts.iter().map(|t| t - 0.5 * config.dt).collect();
     Ok(ResponsePoint {
         frequency,
         centre_deflection: fitted_amplitude(&ts, &centre, omega),
-        volume_rate: fitted_amplitude(&half_step, &rate, omega),
+        volume_rate: fitted_amplitude(&ts, &rate, omega),
         jet_velocity: fitted_amplitude(&ts, &jet, omega),
         jet_velocity_max: jet_max,
     })
@@ -111,7 +112,11 @@ pub fn steady_response(
 /// Free ring-down of the fundamental mode: starts from the mode-1 shape at rest with
 /// no drive and returns the damped frequency from the mean period between upward zero
 /// crossings of the centre deflection, Hz.
-pub fn ring_down_frequency(device: &Device, config: SimulationConfig, cycles: usize) -> Result<f64> {
+pub fn ring_down_frequency(
+    device: &Device,
+    config: SimulationConfig,
+    cycles: usize,
+) -> Result<f64> {
     let plate = Plate::new(device.plate_spec(config.diaphragm_nodes))?;
     let modal = modal_analysis(&plate, 1)?;
     let mode = modal.fundamental();

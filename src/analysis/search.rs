@@ -53,14 +53,18 @@ mod tests {
 
     #[test]
     fn golden_section_finds_a_parabola_peak() {
-        let (x, y) = golden_max(|x| Ok::<_, ()>(-(x - 1.3f64).powi(2) + 2.0), 0.0, 3.0, 1e-6).unwrap();
+        let (x, y) =
+            golden_max(|x| Ok::<_, ()>(-(x - 1.3f64).powi(2) + 2.0), 0.0, 3.0, 1e-6).unwrap();
         assert!((x - 1.3).abs() < 1e-5 && (y - 2.0).abs() < 1e-10);
     }
 
     #[test]
     fn bracket_max_skips_nan_and_clamps() {
         let xs = [0.0, 1.0, 2.0, 3.0];
-        assert_eq!(bracket_max(&xs, &[f64::NAN, 1.0, 0.5, 5.0]), Some((3, 2.0, 3.0)));
+        assert_eq!(
+            bracket_max(&xs, &[f64::NAN, 1.0, 0.5, 5.0]),
+            Some((3, 2.0, 3.0))
+        );
         assert_eq!(bracket_max(&xs, &[f64::NAN; 4]), None);
     }
 }

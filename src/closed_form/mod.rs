@@ -3,5 +3,6 @@
 //! Kept in the library, not only in tests, so users can check their own grids and
 //! devices against them.
 
+pub mod helmholtz;
 pub mod plate;
 pub mod womersley;

@@ -23,7 +23,6 @@ pub use crate::complex::Complex;
 
 use crate::error::{ModelError, Result, require_positive};
 
-
 /// Hard cap on series terms: far more than `|z| ≤ 20` needs (~45), and it bounds the loop
 /// for non-finite input, which then returns NaN instead of spinning.
 const MAX_TERMS: usize = 300;

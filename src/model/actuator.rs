@@ -21,7 +21,7 @@ use crate::error::{ModelError, Result, require_grid, require_positive};
 use crate::model::cavity::CavityState;
 use crate::model::device::{Device, Warning};
 use crate::model::drive::Waveform;
-use crate::model::orifice::{Orifice, OrificeStepInput};
+use crate::model::orifice::{Orifice, OrificeStepInput, outlet_velocity};
 use crate::model::plate::{Plate, PlateStepper};
 
 /// Which subsystems take part.
@@ -84,7 +84,7 @@ pub struct Sample {
     pub mean_deflection: f64,
     /// Swept volume ΔV, m³.
     pub swept_volume: f64,
-    /// Rate of swept volume dΔV/dt over the last step, m³/s.
+    /// Rate of swept volume dΔV/dt, m³/s.
     pub swept_volume_rate: f64,
     /// Cavity pressure P_c, Pa.
     pub cavity_pressure: f64,
@@ -135,11 +135,15 @@ impl Actuator {
         device.validate()?;
         require_positive("time_step", config.dt)?;
         require_grid("orifice_nodes", config.orifice_nodes, 3, 100_000)?;
-        let plate = PlateStepper::new(Plate::new(device.plate_spec(config.diaphragm_nodes))?, config.dt)?;
+        let plate = PlateStepper::new(
+            Plate::new(device.plate_spec(config.diaphragm_nodes))?,
+            config.dt,
+        )?;
         let orifice = match config.environment {
             Environment::Vacuum => None,
             _ => {
-                let mut o = Orifice::new(device.orifice, device.air, config.orifice_nodes, config.dt)?;
+                let mut o =
+                    Orifice::new(device.orifice, device.air, config.orifice_nodes, config.dt)?;
                 o.set_compressible_terms(config.compressible_terms);
                 Some(o)
             }
@@ -243,15 +247,14 @@ impl Actuator {
         let air = self.device.air;
         let pa = air.ambient_pressure;
         let old = self.cavity;
-        let volume0 = self.sample.swept_volume;
         let rigid = self.config.environment == Environment::RigidDiaphragm;
         if !rigid {
             self.plate.begin_step();
         }
-        let (new_cavity, pressure_mean, mass_flow, outlet, inlet) = match self.orifice.as_mut() {
+        let (new_cavity, pressure_mean, mass_flow, inlet) = match self.orifice.as_mut() {
             None => {
                 // Vacuum: both faces of the plate at ambient.
-                (old, 0.0, 0.0, 0.0, 0.0)
+                (old, 0.0, 0.0, 0.0)
             }
             Some(orifice) => {
                 let plate = &self.plate;
@@ -259,7 +262,11 @@ impl Actuator {
                 let m_flow0 = self.mass_flow;
                 let mut evaluate = |p_new: f64| {
                     let pressure_mean = pa - 0.5 * (old.pressure + p_new);
-                    let swept = if rigid { 0.0 } else { plate.trial_swept_volume(pressure_mean, v_mean) };
+                    let swept = if rigid {
+                        0.0
+                    } else {
+                        plate.trial_swept_volume(pressure_mean, v_mean)
+                    };
                     let volume = rest_volume - swept;
                     let out = orifice.trial_step(&OrificeStepInput {
                         inlet_pressure_old: old.pressure,
@@ -288,7 +295,11 @@ impl Actuator {
                         });
                     }
                     let slope = (eval1.0 - eval0.0) / (p1 - p0);
-                    let p2 = if slope.is_finite() && slope != 0.0 { p1 - eval1.0 / slope } else { p1 + eval1.0 };
+                    let p2 = if slope.is_finite() && slope != 0.0 {
+                        p1 - eval1.0 / slope
+                    } else {
+                        p1 + eval1.0
+                    };
                     p0 = p1;
                     eval0 = eval1;
                     p1 = p2;
@@ -297,7 +308,12 @@ impl Actuator {
                 }
                 let (_, state, pressure_mean, out) = eval1;
                 orifice.commit();
-                (state, pressure_mean, out.inlet_mass_flow, out.mean_outlet_velocity, out.mean_inlet_velocity)
+                (
+                    state,
+                    pressure_mean,
+                    out.inlet_mass_flow,
+                    out.mean_inlet_velocity,
+                )
             }
         };
         if !rigid {
@@ -313,8 +329,32 @@ impl Actuator {
             });
         }
         let w = self.plate.deflection();
-        let swept = if rigid { 0.0 } else { self.plate.plate().swept_volume(w) };
+        let swept = if rigid {
+            0.0
+        } else {
+            self.plate.plate().swept_volume(w)
+        };
         let centre = if rigid { 0.0 } else { w[0] };
+        let swept_rate = if rigid {
+            0.0
+        } else {
+            self.plate.swept_volume_rate()
+        };
+        // Eq. 10 at the new time level: ∂ρ₁/∂t from the cavity's own balance
+        // (V dρ/dt = dM/dt + ρ dΔV/dt), not the step difference, which belongs to the
+        // mid-step and would make the reported jet velocity first order in Δt.
+        let outlet = if self.orifice.is_some() {
+            let density_rate = (-mass_flow + new_cavity.density * swept_rate) / new_cavity.volume;
+            outlet_velocity(
+                inlet,
+                new_cavity.density,
+                air.ambient_density,
+                density_rate,
+                self.device.orifice.length,
+            )
+        } else {
+            0.0
+        };
         if !(swept.is_finite() && centre.is_finite() && outlet.is_finite()) {
             return Err(ModelError::Diverged {
                 time: t1,
@@ -334,7 +374,7 @@ impl Actuator {
             centre_deflection: centre,
             mean_deflection: swept / area,
             swept_volume: swept,
-            swept_volume_rate: (swept - volume0) / dt,
+            swept_volume_rate: swept_rate,
             cavity_pressure: new_cavity.pressure,
             cavity_density: new_cavity.density,
             cavity_mass: new_cavity.mass,
@@ -344,9 +384,16 @@ impl Actuator {
     }
 
     /// Runs until `t_end` (s), calling `observer` after every step.
-    pub fn run(&mut self, drive: &Waveform, t_end: f64, observer: &mut impl Observer) -> Result<()> {
+    pub fn run(
+        &mut self,
+        drive: &Waveform,
+        t_end: f64,
+        observer: &mut impl Observer,
+    ) -> Result<()> {
         drive.validate()?;
-        let steps = ((t_end - self.sample.time) / self.config.dt).round().max(0.0) as u64;
+        let steps = ((t_end - self.sample.time) / self.config.dt)
+            .round()
+            .max(0.0) as u64;
         for _ in 0..steps {
             self.step(drive)?;
             observer.observe(&self.sample, self);

@@ -189,7 +189,10 @@ impl Device {
             radius: self.diaphragm.radius,
             piezo_radius: self.piezo.radius,
             inner: lam.section(),
-            outer: SectionProperties::homogeneous(&self.diaphragm.material, self.diaphragm.thickness),
+            outer: SectionProperties::homogeneous(
+                &self.diaphragm.material,
+                self.diaphragm.thickness,
+            ),
             damping: self.diaphragm.damping,
             moment_per_volt: lam.moment_per_volt(self.piezo.d31),
             n_nodes,
@@ -227,7 +230,10 @@ impl Device {
             return Err(ModelError::InvalidParameter {
                 name: "orifice_radius",
                 value: self.orifice.radius,
-                allowed: format!("< diaphragm_radius ({:e} m): the orifice must fit in the cavity cap", d.radius),
+                allowed: format!(
+                    "< diaphragm_radius ({:e} m): the orifice must fit in the cavity cap",
+                    d.radius
+                ),
             });
         }
         self.air.validate()
@@ -240,7 +246,9 @@ impl Device {
         if kn > 0.1 {
             out.push(Warning {
                 code: "knudsen_transition".into(),
-                message: format!("Kn = {kn:.3} > 0.1 (transition regime): the continuum orifice model is invalid"),
+                message: format!(
+                    "Kn = {kn:.3} > 0.1 (transition regime): the continuum orifice model is invalid"
+                ),
             });
         } else if kn > 0.01 {
             out.push(Warning {

@@ -35,8 +35,14 @@ impl fmt::Debug for Waveform {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Waveform::Off => write!(f, "Off"),
-            Waveform::Sine { amplitude, frequency } => {
-                write!(f, "Sine {{ amplitude: {amplitude}, frequency: {frequency} }}")
+            Waveform::Sine {
+                amplitude,
+                frequency,
+            } => {
+                write!(
+                    f,
+                    "Sine {{ amplitude: {amplitude}, frequency: {frequency} }}"
+                )
             }
             Waveform::Step { amplitude, start } => {
                 write!(f, "Step {{ amplitude: {amplitude}, start: {start} }}")
@@ -51,9 +57,10 @@ impl Waveform {
     pub fn voltage(&self, t: f64) -> f64 {
         match self {
             Waveform::Off => 0.0,
-            Waveform::Sine { amplitude, frequency } => {
-                amplitude * (2.0 * std::f64::consts::PI * frequency * t).sin()
-            }
+            Waveform::Sine {
+                amplitude,
+                frequency,
+            } => amplitude * (2.0 * std::f64::consts::PI * frequency * t).sin(),
             Waveform::Step { amplitude, start } => {
                 if t >= *start {
                     *amplitude
@@ -80,7 +87,10 @@ impl Waveform {
         };
         match self {
             Waveform::Off | Waveform::Custom(_) => Ok(()),
-            Waveform::Sine { amplitude, frequency } => {
+            Waveform::Sine {
+                amplitude,
+                frequency,
+            } => {
                 finite("drive.amplitude", *amplitude)?;
                 crate::error::require_positive("drive.frequency", *frequency).map(|_| ())
             }

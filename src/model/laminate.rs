@@ -43,7 +43,9 @@ impl Material {
     pub fn validate(&self, prefix: &'static str) -> Result<()> {
         require_positive(prefix_name(prefix, "youngs_modulus"), self.youngs_modulus)?;
         require_positive(prefix_name(prefix, "density"), self.density)?;
-        if !(self.poisson_ratio.is_finite() && self.poisson_ratio > -1.0 && self.poisson_ratio < 0.5)
+        if !(self.poisson_ratio.is_finite()
+            && self.poisson_ratio > -1.0
+            && self.poisson_ratio < 0.5)
         {
             return Err(ModelError::InvalidParameter {
                 name: prefix_name(prefix, "poisson_ratio"),
@@ -155,7 +157,8 @@ impl Laminate {
 
     /// Mass per unit area ρ_d t_d + ρ_p t_p, kg/m².
     pub fn mass_per_area(&self) -> f64 {
-        self.diaphragm.density * self.diaphragm_thickness + self.piezo.density * self.piezo_thickness
+        self.diaphragm.density * self.diaphragm_thickness
+            + self.piezo.density * self.piezo_thickness
     }
 
     /// Section properties of the laminate region.

@@ -76,7 +76,9 @@ pub fn modal_analysis(plate: &Plate, count: usize) -> Result<ModalAnalysis> {
             )));
         }
         let omega = lambda.sqrt();
-        let mut shape: Vec<f64> = (0..n).map(|i| eig.eigenvectors[(i, j)] * inv_sqrt_m[i]).collect();
+        let mut shape: Vec<f64> = (0..n)
+            .map(|i| eig.eigenvectors[(i, j)] * inv_sqrt_m[i])
+            .collect();
         let peak = shape
             .iter()
             .copied()

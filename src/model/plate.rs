@@ -139,8 +139,14 @@ impl PlateGrid {
         };
         let k = (0..=n - 2)
             .min_by(|&a, &b| {
-                let ra = { let (h1, h2) = spacing(a); (h1 / h2).ln().abs() };
-                let rb = { let (h1, h2) = spacing(b); (h1 / h2).ln().abs() };
+                let ra = {
+                    let (h1, h2) = spacing(a);
+                    (h1 / h2).ln().abs()
+                };
+                let rb = {
+                    let (h1, h2) = spacing(b);
+                    (h1 / h2).ln().abs()
+                };
                 ra.total_cmp(&rb)
             })
             .unwrap_or(0);
@@ -153,7 +159,11 @@ impl PlateGrid {
         }
         let m = n - 1 - k;
         for j in 1..=m {
-            nodes.push(if j == m { rd } else { rp + (j as f64 - 0.5) * h2 });
+            nodes.push(if j == m {
+                rd
+            } else {
+                rp + (j as f64 - 0.5) * h2
+            });
             if j < m {
                 faces.push(rp + j as f64 * h2);
             }
@@ -221,7 +231,11 @@ impl Plate {
                 // correction gives πh²/6 instead of πh²/4 (∫w dA would otherwise carry
                 // an O(h²) error of πh²w₀/12). Mass, damping, pressure load and swept
                 // volume share these weights, so pressure work is p·dV exactly.
-                let weight = if i == 0 { PI * f[0] * f[0] * 2.0 / 3.0 } else { a };
+                let weight = if i == 0 {
+                    PI * f[0] * f[0] * 2.0 / 3.0
+                } else {
+                    a
+                };
                 mass[i] = weight * s.mass_per_area;
                 damping[i] = weight * spec.damping;
                 area[i] = weight;
@@ -241,7 +255,11 @@ impl Plate {
                 let width = f[i] - f[i - 1];
                 let c = 0.5 / r[i];
                 (
-                    [1.0 / (gm * width), -(1.0 / gp + 1.0 / gm) / width, 1.0 / (gp * width)],
+                    [
+                        1.0 / (gm * width),
+                        -(1.0 / gp + 1.0 / gm) / width,
+                        1.0 / (gp * width),
+                    ],
                     [-c / gm, c * (1.0 / gm - 1.0 / gp), c / gp],
                 )
             };
@@ -383,7 +401,10 @@ impl PlateStepper {
         let m_dt2: Vec<f64> = (0..n)
             .map(|i| 2.0 * plate.mass[i] / (dt * dt) + plate.damping[i] / dt)
             .collect();
-        let lhs = plate.stiffness.scaled_plus_diag(0.5, 1.0, &m_dt2).factor()?;
+        let lhs = plate
+            .stiffness
+            .scaled_plus_diag(0.5, 1.0, &m_dt2)
+            .factor()?;
         let rhs = plate.stiffness.scaled_plus_diag(-0.5, 1.0, &m_dt2);
         let two_m_over_dt = plate.mass.iter().map(|m| 2.0 * m / dt).collect();
         let mut pressure_response = plate.area.clone();
@@ -427,6 +448,11 @@ impl PlateStepper {
     /// Committed velocity at the free nodes, m/s.
     pub fn velocity(&self) -> &[f64] {
         &self.v
+    }
+
+    /// Rate of swept volume ∫ẇ dA of the committed state, m³/s.
+    pub fn swept_volume_rate(&self) -> f64 {
+        self.plate.swept_volume(&self.v)
     }
 
     /// Sets the state (e.g. a static deflection to start from).
