@@ -109,7 +109,7 @@ impl<F: FnMut(&Sample, &Actuator)> Observer for F {
 }
 
 /// Tolerance of the pressure iteration, relative to ambient pressure.
-const PRESSURE_TOLERANCE: f64 = 1e-13;
+const PRESSURE_TOLERANCE: f64 = 1e-10;
 /// Corrector evaluations allowed per step before the step is declared diverged.
 const MAX_CORRECTIONS: usize = 30;
 
@@ -122,10 +122,12 @@ pub struct Actuator {
     orifice: Option<Orifice>,
     rest_volume: f64,
     cavity: CavityState,
-    previous_pressure: f64,
+    /// P_c at the two previous steps (n−1, n−2), for the predictor.
+    previous_pressure: (f64, f64),
     mass_flow: f64,
     sample: Sample,
     steps: u64,
+    evaluations: u64,
     warnings: Vec<Warning>,
 }
 
@@ -168,10 +170,11 @@ impl Actuator {
             orifice,
             rest_volume,
             cavity,
-            previous_pressure: p0,
+            previous_pressure: (p0, p0),
             mass_flow: 0.0,
             sample,
             steps: 0,
+            evaluations: 0,
             warnings,
         })
     }
@@ -199,6 +202,11 @@ impl Actuator {
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
         self.sample.time
+    }
+
+    /// Mean number of corrector evaluations (orifice trial steps) per step so far.
+    pub fn evaluations_per_step(&self) -> f64 {
+        self.evaluations as f64 / self.steps.max(1) as f64
     }
 
     /// The plate stepper (deflection profile, grid).
@@ -243,7 +251,15 @@ impl Actuator {
         let dt = self.config.dt;
         let t0 = self.sample.time;
         let t1 = t0 + dt;
-        let v_mean = 0.5 * (drive.voltage(t0) + drive.voltage(t1));
+        // V(t0) is the voltage the previous step ended with (one waveform evaluation
+        // per step); a drive changed between steps takes effect from the next one.
+        let v_start = if self.steps == 0 {
+            drive.voltage(t0)
+        } else {
+            self.sample.voltage
+        };
+        let v_end = drive.voltage(t1);
+        let v_mean = 0.5 * (v_start + v_end);
         let air = self.device.air;
         let pa = air.ambient_pressure;
         let old = self.cavity;
@@ -278,24 +294,26 @@ impl Actuator {
                     let state = CavityState::new(mass, volume, &air);
                     (state.pressure - p_new, state, pressure_mean, out)
                 };
-                // Predictor: linear extrapolation; correctors: secant on r(P).
-                let mut p0 = 2.0 * old.pressure - self.previous_pressure;
+                // Predictor: quadratic extrapolation of P; correctors: one fixed-point
+                // step, then secant updates on r(P), until |r| is below tolerance.
+                let (p_1, p_2) = self.previous_pressure;
+                let predicted = 3.0 * old.pressure - 3.0 * p_1 + p_2;
+                let mut p0 = predicted;
                 let mut eval0 = evaluate(p0);
-                let mut p1 = p0 + eval0.0;
-                let mut eval1 = evaluate(p1);
-                let mut n = 2;
+                let mut evaluations = 1;
+                let (mut p1, mut eval1) = (p0, eval0);
                 while eval1.0.abs() > PRESSURE_TOLERANCE * pa {
-                    if n >= MAX_CORRECTIONS || !eval1.0.is_finite() {
+                    if evaluations >= MAX_CORRECTIONS || !eval1.0.is_finite() {
                         return Err(ModelError::Diverged {
                             time: t1,
                             what: format!(
-                                "cavity pressure iteration did not converge (residual {:e} Pa after {n} evaluations)",
+                                "cavity pressure iteration did not converge (residual {:e} Pa after {evaluations} evaluations)",
                                 eval1.0
                             ),
                         });
                     }
                     let slope = (eval1.0 - eval0.0) / (p1 - p0);
-                    let p2 = if slope.is_finite() && slope != 0.0 {
+                    let p2 = if evaluations > 1 && slope.is_finite() && slope != 0.0 {
                         p1 - eval1.0 / slope
                     } else {
                         p1 + eval1.0
@@ -304,8 +322,9 @@ impl Actuator {
                     eval0 = eval1;
                     p1 = p2;
                     eval1 = evaluate(p1);
-                    n += 1;
+                    evaluations += 1;
                 }
+                self.evaluations += evaluations as u64;
                 let (_, state, pressure_mean, out) = eval1;
                 orifice.commit();
                 (
@@ -361,14 +380,14 @@ impl Actuator {
                 what: "non-finite diaphragm deflection or jet velocity".into(),
             });
         }
-        self.previous_pressure = old.pressure;
+        self.previous_pressure = (old.pressure, self.previous_pressure.0);
         self.cavity = new_cavity;
         self.mass_flow = mass_flow;
         self.steps += 1;
         let area = std::f64::consts::PI * self.device.diaphragm.radius.powi(2);
         self.sample = Sample {
             time: self.steps as f64 * dt,
-            voltage: drive.voltage(t1),
+            voltage: v_end,
             jet_velocity: outlet,
             inlet_velocity: inlet,
             centre_deflection: centre,

@@ -127,38 +127,58 @@ impl SymPenta {
                 l2[j + 2] = self.upper2[j] / dj;
             }
         }
-        Ok(LdlPenta { d, l1, l2 })
+        let inv_d = d.iter().map(|x| 1.0 / x).collect();
+        Ok(LdlPenta { inv_d, l1, l2 })
     }
 }
 
 /// LDLᵀ factors of a [`SymPenta`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct LdlPenta {
-    d: Vec<f64>,
+    inv_d: Vec<f64>,
     l1: Vec<f64>,
     l2: Vec<f64>,
 }
 
 impl LdlPenta {
     /// Solves A·x = b in place (`x` holds b on entry).
+    ///
+    /// The substitutions are serial recurrences: the two latest unknowns are carried in
+    /// registers (a reload through memory would add the store-forwarding latency to
+    /// every element), and the term in the newest one is subtracted last so the other
+    /// term does not wait for it.
     pub fn solve_in_place(&self, x: &mut [f64]) {
-        let n = self.d.len();
-        for i in 1..n {
-            let mut s = x[i] - self.l1[i] * x[i - 1];
-            if i >= 2 {
-                s -= self.l2[i] * x[i - 2];
-            }
-            x[i] = s;
+        let n = self.inv_d.len();
+        if n == 0 {
+            return;
+        }
+        let (l1, l2, inv_d) = (&self.l1[..n], &self.l2[..n], &self.inv_d[..n]);
+        let x = &mut x[..n];
+        let mut older = x[0];
+        let mut newer = if n > 1 { x[1] - l1[1] * older } else { older };
+        if n > 1 {
+            x[1] = newer;
+        }
+        for i in 2..n {
+            let xi = (x[i] - l2[i] * older) - l1[i] * newer;
+            x[i] = xi;
+            older = newer;
+            newer = xi;
         }
         for i in 0..n {
-            x[i] /= self.d[i];
+            x[i] *= inv_d[i];
         }
-        for i in (0..n.saturating_sub(1)).rev() {
-            let mut s = x[i] - self.l1[i + 1] * x[i + 1];
-            if i + 2 < n {
-                s -= self.l2[i + 2] * x[i + 2];
-            }
-            x[i] = s;
+        if n == 1 {
+            return;
+        }
+        let mut older = x[n - 1];
+        let mut newer = x[n - 2] - l1[n - 1] * older;
+        x[n - 2] = newer;
+        for i in (0..n - 2).rev() {
+            let xi = (x[i] - l2[i + 2] * older) - l1[i + 1] * newer;
+            x[i] = xi;
+            older = newer;
+            newer = xi;
         }
     }
 }

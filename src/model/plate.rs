@@ -381,7 +381,8 @@ pub struct PlateStepper {
     plate: Plate,
     dt: f64,
     lhs: LdlPenta,
-    rhs: SymPenta,
+    /// 2·(2M/Δt² + C/Δt): with A the CN matrix, the right-hand matrix is this minus A.
+    twice_diag: Vec<f64>,
     two_m_over_dt: Vec<f64>,
     pressure_response: Vec<f64>,
     voltage_response: Vec<f64>,
@@ -391,6 +392,9 @@ pub struct PlateStepper {
     v: Vec<f64>,
     free: Vec<f64>,
     free_volume: f64,
+    /// ∫w dA and ∫ẇ dA of the committed state, kept in O(1) per step.
+    volume: f64,
+    volume_rate: f64,
 }
 
 impl PlateStepper {
@@ -405,7 +409,7 @@ impl PlateStepper {
             .stiffness
             .scaled_plus_diag(0.5, 1.0, &m_dt2)
             .factor()?;
-        let rhs = plate.stiffness.scaled_plus_diag(-0.5, 1.0, &m_dt2);
+        let twice_diag = m_dt2.iter().map(|x| 2.0 * x).collect();
         let two_m_over_dt = plate.mass.iter().map(|m| 2.0 * m / dt).collect();
         let mut pressure_response = plate.area.clone();
         lhs.solve_in_place(&mut pressure_response);
@@ -417,7 +421,7 @@ impl PlateStepper {
             plate,
             dt,
             lhs,
-            rhs,
+            twice_diag,
             two_m_over_dt,
             pressure_response,
             voltage_response,
@@ -427,6 +431,8 @@ impl PlateStepper {
             v: vec![0.0; n],
             free: vec![0.0; n],
             free_volume: 0.0,
+            volume: 0.0,
+            volume_rate: 0.0,
         })
     }
 
@@ -450,26 +456,44 @@ impl PlateStepper {
         &self.v
     }
 
+    /// Swept volume ∫w dA of the committed state, m³.
+    pub fn swept_volume(&self) -> f64 {
+        self.volume
+    }
+
     /// Rate of swept volume ∫ẇ dA of the committed state, m³/s.
     pub fn swept_volume_rate(&self) -> f64 {
-        self.plate.swept_volume(&self.v)
+        self.volume_rate
     }
 
     /// Sets the state (e.g. a static deflection to start from).
     pub fn set_state(&mut self, w: &[f64], v: &[f64]) {
         self.w.copy_from_slice(w);
         self.v.copy_from_slice(v);
+        self.volume = self.plate.swept_volume(w);
+        self.volume_rate = self.plate.swept_volume(v);
     }
 
     /// Starts a step: the unloaded part of w^{n+1}. Call once per step, before
     /// [`Self::trial_swept_volume`] and [`Self::commit`].
+    ///
+    /// (2D₀ − A)wⁿ + (2M/Δt)vⁿ solved with A gives A⁻¹(2D₀wⁿ + (2M/Δt)vⁿ) − wⁿ, with D₀
+    /// the diagonal part of A: a diagonal product instead of a banded one.
     pub fn begin_step(&mut self) {
-        self.rhs.mul_into(&self.w, &mut self.free);
-        for i in 0..self.free.len() {
-            self.free[i] += self.two_m_over_dt[i] * self.v[i];
+        let n = self.free.len();
+        let (free, w, v) = (&mut self.free[..n], &self.w[..n], &self.v[..n]);
+        let (d2, m2) = (&self.twice_diag[..n], &self.two_m_over_dt[..n]);
+        for i in 0..n {
+            free[i] = d2[i] * w[i] + m2[i] * v[i];
         }
-        self.lhs.solve_in_place(&mut self.free);
-        self.free_volume = self.plate.swept_volume(&self.free);
+        self.lhs.solve_in_place(free);
+        let area = &self.plate.area[..n];
+        let mut volume = 0.0;
+        for i in 0..n {
+            free[i] -= w[i];
+            volume += area[i] * free[i];
+        }
+        self.free_volume = volume;
     }
 
     /// Swept volume at the end of the step for step-mean net pressure `pressure` (Pa)
@@ -480,13 +504,18 @@ impl PlateStepper {
 
     /// Ends the step with the final step-mean pressure and voltage.
     pub fn commit(&mut self, pressure: f64, voltage: f64) {
-        let inv_dt2 = 2.0 / self.dt;
-        for i in 0..self.w.len() {
-            let w_new = self.free[i]
-                + pressure * self.pressure_response[i]
-                + voltage * self.voltage_response[i];
-            self.v[i] = inv_dt2 * (w_new - self.w[i]) - self.v[i];
-            self.w[i] = w_new;
+        let two_over_dt = 2.0 / self.dt;
+        let n = self.w.len();
+        let (w, v, free) = (&mut self.w[..n], &mut self.v[..n], &self.free[..n]);
+        let (zp, zv) = (&self.pressure_response[..n], &self.voltage_response[..n]);
+        for i in 0..n {
+            let w_new = free[i] + pressure * zp[i] + voltage * zv[i];
+            v[i] = two_over_dt * (w_new - w[i]) - v[i];
+            w[i] = w_new;
         }
+        // The same trapezoidal identity holds for the linear functional ∫(·)dA.
+        let volume = self.trial_swept_volume(pressure, voltage);
+        self.volume_rate = two_over_dt * (volume - self.volume) - self.volume_rate;
+        self.volume = volume;
     }
 }
