@@ -11,5 +11,8 @@ pub mod closed_form;
 pub mod complex;
 pub mod demands;
 pub mod error;
+pub mod figure;
 pub mod model;
+pub mod output;
+pub mod plot;
 pub mod theory;

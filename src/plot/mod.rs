@@ -1,0 +1,248 @@
+//! Rendering a [`Figure`] to PNG and SVG with plotters.
+//!
+//! One drawing routine (`draw`) serves both formats. Rendering always happens in
+//! memory; the file variants then write through [`write_atomic`], so a failed
+//! render never leaves a half-written image. The in-memory variants are what the
+//! viewer's export uses.
+//!
+//! Text uses the Ubuntu Light font embedded by `epaint_default_fonts`, registered once
+//! as plotters' `sans-serif` family: the machine needs no font installed, and the
+//! bitmap backend (which panics without a font) always has one. The font covers
+//! Latin, Greek, µ, ±, ², ³, subscript digits and maths signs (≤ ≈ − ×), but not
+//! superscript minus or subscript letters: write `m s^-1` or `m/s`, and `R_o`.
+//!
+//! Sizes: a single panel is 1200×800 px, panels of a grid 900×600 px each, with text
+//! scaled accordingly ([`RenderOptions`]). Axis ranges, ticks and clipping are in
+//! `scale`; any input renders (empty panels show "no data"), nothing panics.
+
+mod draw;
+mod png;
+mod scale;
+
+pub use png::PNG_SIGNATURE;
+
+use crate::figure::Figure;
+use crate::output::{OutputError, write_atomic};
+use plotters::prelude::{BitMapBackend, IntoDrawingArea, SVGBackend};
+use plotters::style::FontStyle;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+/// Largest image side in pixels; bigger requests are scaled down to fit.
+const MAX_SIDE: u32 = 8000;
+/// Smallest panel side that still leaves room for axes and labels.
+const MIN_PANEL: u32 = 160;
+
+/// Pixel size of the panels and the text scale of a render.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderOptions {
+    /// Width and height of each panel, px.
+    pub panel_size: (u32, u32),
+    /// Multiplier of the default text and line sizes (1.0 suits a 1200×800 panel).
+    pub font_scale: f64,
+}
+
+impl RenderOptions {
+    /// The default size for `fig`: 1200×800 for one panel, 900×600 per panel of a grid.
+    pub fn for_figure(fig: &Figure) -> Self {
+        let (rows, cols) = fig.effective_layout();
+        if rows * cols <= 1 {
+            Self {
+                panel_size: (1200, 800),
+                font_scale: 1.0,
+            }
+        } else {
+            Self {
+                panel_size: (900, 600),
+                font_scale: 0.95,
+            }
+        }
+    }
+
+    /// Height of the figure title strip (0 without a title), px.
+    pub fn title_height(&self, fig: &Figure) -> u32 {
+        if fig.title.trim().is_empty() {
+            0
+        } else {
+            (34.0 * self.font_scale.clamp(0.25, 8.0) * 1.9).round() as u32
+        }
+    }
+
+    /// Total image size for `fig`, px, after limiting every side to a sane range.
+    pub fn figure_size(&self, fig: &Figure) -> (u32, u32) {
+        let (rows, cols) = fig.effective_layout();
+        let (rows, cols) = (
+            rows.min(MAX_SIDE as usize) as u32,
+            cols.min(MAX_SIDE as usize) as u32,
+        );
+        let pw = self.panel_size.0.max(MIN_PANEL);
+        let ph = self.panel_size.1.max(MIN_PANEL);
+        let w = pw.saturating_mul(cols).min(MAX_SIDE);
+        let h = ph
+            .saturating_mul(rows)
+            .saturating_add(self.title_height(fig))
+            .min(MAX_SIDE);
+        (w, h)
+    }
+}
+
+/// Registers the embedded font once per process; later calls return the outcome.
+fn ensure_font() -> Result<(), String> {
+    static FONT: OnceLock<Result<(), String>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            epaint_default_fonts::UBUNTU_LIGHT,
+        )
+        .map_err(|_| "the embedded font (Ubuntu Light) could not be loaded".to_owned())
+    })
+    .clone()
+}
+
+/// Runs a render, turning a panic inside the plotting library into an error: the
+/// inputs are sanitised beforehand, this is only a last line of defence.
+fn guarded<T>(f: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+    ensure_font()?;
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".to_owned());
+            Err(format!("plotting library panicked: {msg}"))
+        }
+    }
+}
+
+fn plot_error(fig: &Figure, path: PathBuf, message: String) -> OutputError {
+    OutputError::Plot {
+        path,
+        figure: fig.id.clone(),
+        message,
+    }
+}
+
+/// Where an in-memory render would go, for error messages.
+fn memory_path(fig: &Figure, ext: &str) -> PathBuf {
+    PathBuf::from(format!("<memory>/{}.{ext}", fig.id))
+}
+
+/// Room reserved for SVG text beyond the embedded font's width: DejaVu Sans, a
+/// common default sans-serif, is about 15 % wider than Ubuntu Light.
+const SVG_TEXT_SLACK: f64 = 1.2;
+
+/// Images up to this many pixels are drawn at twice the size and averaged down:
+/// plotters' bitmap backend does not anti-alias lines, and jagged curves look cheap.
+const SUPERSAMPLE_MAX_PIXELS: u64 = 16_000_000;
+
+fn png_bytes(fig: &Figure, opts: &RenderOptions) -> Result<Vec<u8>, String> {
+    let (w, h) = opts.figure_size(fig);
+    let k: u32 = if u64::from(w) * u64::from(h) <= SUPERSAMPLE_MAX_PIXELS {
+        2
+    } else {
+        1
+    };
+    let (cw, ch) = (w * k, h * k);
+    guarded(|| {
+        let mut buf = vec![0u8; cw as usize * ch as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, (cw, ch)).into_drawing_area();
+            draw::draw_figure(
+                &root,
+                fig,
+                opts.font_scale * f64::from(k),
+                opts.title_height(fig) * k,
+                1.0,
+            )?;
+        }
+        let rgb = downsample(&buf, cw as usize, ch as usize, k as usize);
+        png::encode_rgb(w, h, &rgb).ok_or_else(|| format!("cannot encode a {w}×{h} image"))
+    })
+}
+
+/// Box-filters an RGB image by an integer factor.
+fn downsample(rgb: &[u8], w: usize, h: usize, k: usize) -> Vec<u8> {
+    if k <= 1 {
+        return rgb.to_vec();
+    }
+    let (ow, oh) = (w / k, h / k);
+    let mut out = vec![0u8; ow * oh * 3];
+    let n = (k * k) as u32;
+    for oy in 0..oh {
+        for ox in 0..ow {
+            for c in 0..3 {
+                let mut sum = 0u32;
+                for dy in 0..k {
+                    let row = (oy * k + dy) * w;
+                    for dx in 0..k {
+                        sum += u32::from(rgb[(row + ox * k + dx) * 3 + c]);
+                    }
+                }
+                out[(oy * ow + ox) * 3 + c] = ((sum + n / 2) / n) as u8;
+            }
+        }
+    }
+    out
+}
+
+fn svg_string(fig: &Figure, opts: &RenderOptions) -> Result<String, String> {
+    let (w, h) = opts.figure_size(fig);
+    // plotters writes integer pixel coordinates; drawing at twice the size inside a
+    // viewBox of that size halves the rounding, so curves do not look stepped.
+    let k = 2;
+    guarded(|| {
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, (w * k, h * k)).into_drawing_area();
+            draw::draw_figure(
+                &root,
+                fig,
+                opts.font_scale * f64::from(k),
+                opts.title_height(fig) * k,
+                SVG_TEXT_SLACK,
+            )?;
+        }
+        let drawn = format!("<svg width=\"{}\" height=\"{}\"", w * k, h * k);
+        if out.starts_with(&drawn) {
+            out.replace_range(..drawn.len(), &format!("<svg width=\"{w}\" height=\"{h}\""));
+        }
+        Ok(out)
+    })
+}
+
+/// Renders `fig` as PNG bytes at the default size.
+pub fn render_png_bytes(fig: &Figure) -> Result<Vec<u8>, OutputError> {
+    render_png_bytes_with(fig, &RenderOptions::for_figure(fig))
+}
+
+/// Renders `fig` as PNG bytes with explicit sizes.
+pub fn render_png_bytes_with(fig: &Figure, opts: &RenderOptions) -> Result<Vec<u8>, OutputError> {
+    png_bytes(fig, opts).map_err(|m| plot_error(fig, memory_path(fig, "png"), m))
+}
+
+/// Renders `fig` as an SVG document at the default size.
+pub fn render_svg_string(fig: &Figure) -> Result<String, OutputError> {
+    render_svg_string_with(fig, &RenderOptions::for_figure(fig))
+}
+
+/// Renders `fig` as an SVG document with explicit sizes.
+pub fn render_svg_string_with(fig: &Figure, opts: &RenderOptions) -> Result<String, OutputError> {
+    svg_string(fig, opts).map_err(|m| plot_error(fig, memory_path(fig, "svg"), m))
+}
+
+/// Renders `fig` to a PNG file at `path` (written atomically).
+pub fn render_png(fig: &Figure, path: &Path) -> Result<(), OutputError> {
+    let bytes = png_bytes(fig, &RenderOptions::for_figure(fig))
+        .map_err(|m| plot_error(fig, path.to_path_buf(), m))?;
+    write_atomic(path, &bytes)
+}
+
+/// Renders `fig` to an SVG file at `path` (written atomically).
+pub fn render_svg(fig: &Figure, path: &Path) -> Result<(), OutputError> {
+    let svg = svg_string(fig, &RenderOptions::for_figure(fig))
+        .map_err(|m| plot_error(fig, path.to_path_buf(), m))?;
+    write_atomic(path, svg.as_bytes())
+}
