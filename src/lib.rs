@@ -6,13 +6,18 @@
 //! [`closed_form`] holds exact solutions used to verify it. Sinks (plots, reports)
 //! depend on the core, never the reverse.
 
+// Numerical kernels index several arrays in lock-step; index loops say that best.
+#![allow(clippy::needless_range_loop)]
+
 pub mod analysis;
 pub mod closed_form;
 pub mod complex;
 pub mod demands;
 pub mod error;
+pub mod experiment;
 pub mod figure;
 pub mod model;
 pub mod output;
+pub mod pipeline;
 pub mod plot;
 pub mod theory;

@@ -8,6 +8,7 @@
 //!    step, and a secant update converges in 2–4 evaluations;
 //! 3. the orifice and plate commit, M^{n+1} = M^n − Δt(ṁ^n + ṁ^{n+1})/2 and
 //!    P^{n+1} = kT·M^{n+1}/V^{n+1}.
+//!
 //! All three parts are second order in time, and mass is conserved to round-off.
 //!
 //! The jet velocity Ū reported is the cross-section mean of the *outlet* velocity u₂

@@ -137,9 +137,17 @@ impl Device {
         damping_factor: f64,
         diaphragm_nodes: usize,
     ) -> Result<Device> {
-        require_positive("g", g)?;
         require_non_negative("damping_factor", damping_factor)?;
-        let mut device = Device {
+        let mut device = Device::pressure_jump_undamped(g, orifice_radius)?;
+        device.diaphragm.damping = damping_factor * device.critical_damping(diaphragm_nodes)?;
+        Ok(device)
+    }
+
+    /// The pressure-jump geometry of scale `g` with no structural damping (to be set,
+    /// e.g. from [`Device::critical_damping`] once any overrides are applied).
+    pub fn pressure_jump_undamped(g: f64, orifice_radius: f64) -> Result<Device> {
+        require_positive("g", g)?;
+        let device = Device {
             name: format!("pressure-jump device, g = {:.4} µm", g * 1e6),
             diaphragm: Diaphragm {
                 radius: 50.0 * g,
@@ -161,10 +169,14 @@ impl Device {
             air: Air::PAPER,
         };
         device.validate()?;
-        let plate = Plate::new(device.plate_spec(diaphragm_nodes))?;
-        let critical = modal_analysis(&plate, 1)?.fundamental().critical_damping;
-        device.diaphragm.damping = damping_factor * critical;
         Ok(device)
+    }
+
+    /// Structural damping d that critically damps the plate's fundamental mode on a
+    /// grid of `diaphragm_nodes` nodes, N·s/m³.
+    pub fn critical_damping(&self, diaphragm_nodes: usize) -> Result<f64> {
+        let plate = Plate::new(self.plate_spec(diaphragm_nodes))?;
+        Ok(modal_analysis(&plate, 1)?.fundamental().critical_damping)
     }
 
     /// Drive voltage giving the field [`DRIVE_FIELD`] across this device's PZT, V.

@@ -14,7 +14,9 @@ pub const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, 
 /// Encodes an 8-bit RGB image (`rgb.len() == 3·width·height`) as PNG. Returns `None`
 /// when the buffer size does not match or a dimension is zero.
 pub fn encode_rgb(width: u32, height: u32, rgb: &[u8]) -> Option<Vec<u8>> {
-    let expected = (width as usize).checked_mul(3)?.checked_mul(height as usize)?;
+    let expected = (width as usize)
+        .checked_mul(3)?
+        .checked_mul(height as usize)?;
     if width == 0 || height == 0 || rgb.len() != expected {
         return None;
     }
@@ -35,7 +37,9 @@ mod tests {
         let rgb: Vec<u8> = (0..w * h * 3).map(|i| (i * 37 % 251) as u8).collect();
         let png = encode_rgb(w, h, &rgb).unwrap();
         assert_eq!(png[..8], PNG_SIGNATURE);
-        let img = image::load_from_memory_with_format(&png, image::ImageFormat::Png).unwrap().to_rgb8();
+        let img = image::load_from_memory_with_format(&png, image::ImageFormat::Png)
+            .unwrap()
+            .to_rgb8();
         assert_eq!((img.width(), img.height()), (w, h));
         assert_eq!(img.into_raw(), rgb);
     }

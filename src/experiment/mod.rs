@@ -1,0 +1,163 @@
+//! Experiments: study definitions read from `experiments/*.toml` and the code that
+//! runs each kind of study on the physics core.
+//!
+//! A study returns a [`StudyOutput`] — figures (as pure data), headline quantities
+//! and a Markdown section for the report — and never touches files: the `reproduce`
+//! binary, the viewer and the snapshot tests decide where results go.
+
+pub mod load;
+pub mod spec;
+pub mod studies;
+
+use crate::error::ModelError;
+use crate::figure::Figure;
+use crate::output::results::Quantity;
+pub use load::{Experiment, ExperimentError, load, parse};
+use spec::StudyKind;
+use std::sync::atomic::{AtomicBool, Ordering};
+use thiserror::Error;
+
+/// Everything a study produces.
+#[derive(Debug, Clone, Default)]
+pub struct StudyOutput {
+    /// Figures, first one is the study's main figure (`figures/<id>.png`).
+    pub figures: Vec<Figure>,
+    /// Headline numbers (compared with the file's references by [`run`]).
+    pub quantities: Vec<Quantity>,
+    /// Markdown for REPORT.md: choices made, sensitivities, misses.
+    pub report: String,
+    /// Physical-regime and numerical warnings.
+    pub warnings: Vec<String>,
+}
+
+/// A study that could not finish.
+#[derive(Debug, Error)]
+pub enum StudyError {
+    /// The model failed (bad parameters or a diverging simulation).
+    #[error("study `{study}`: {source}")]
+    Model {
+        /// Study id.
+        study: String,
+        /// The model's error.
+        source: ModelError,
+    },
+    /// The study's own analysis failed (e.g. no crossing in the swept range).
+    #[error("study `{study}`: {message}")]
+    Analysis {
+        /// Study id.
+        study: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// Cancelled by the caller.
+    #[error("study `{0}` was cancelled")]
+    Cancelled(String),
+}
+
+/// Progress reporting and cancellation, implemented by the caller (a terminal
+/// progress bar, the viewer). Must be shareable across the sweep's threads.
+pub trait Progress: Sync {
+    /// Announces the total amount of work units.
+    fn set_total(&self, total: u64);
+    /// Reports `n` more units done.
+    fn advance(&self, n: u64);
+    /// True when the caller wants the study stopped.
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// A [`Progress`] that ignores everything (tests, library use).
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn set_total(&self, _: u64) {}
+    fn advance(&self, _: u64) {}
+}
+
+/// A [`Progress`] with a cancel flag only.
+#[derive(Default)]
+pub struct CancelFlag(pub AtomicBool);
+
+impl Progress for CancelFlag {
+    fn set_total(&self, _: u64) {}
+    fn advance(&self, _: u64) {}
+    fn cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
+/// What a study function gets.
+pub struct Context<'a> {
+    /// The experiment.
+    pub experiment: &'a Experiment,
+    /// Progress and cancellation.
+    pub progress: &'a dyn Progress,
+}
+
+impl Context<'_> {
+    /// The study id.
+    pub fn id(&self) -> &str {
+        &self.experiment.file.id
+    }
+
+    /// Wraps a model error with the study id.
+    pub fn model_error(&self, source: ModelError) -> StudyError {
+        StudyError::Model {
+            study: self.id().to_string(),
+            source,
+        }
+    }
+
+    /// An analysis error of this study.
+    pub fn analysis_error(&self, message: impl Into<String>) -> StudyError {
+        StudyError::Analysis {
+            study: self.id().to_string(),
+            message: message.into(),
+        }
+    }
+
+    /// Fails with `Cancelled` if the caller asked to stop.
+    pub fn check_cancelled(&self) -> Result<(), StudyError> {
+        if self.progress.cancelled() {
+            Err(StudyError::Cancelled(self.id().to_string()))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// The study's device (built from the checked `[device]` table).
+    pub fn device(&self) -> Result<crate::model::device::Device, StudyError> {
+        let f = &self.experiment.file;
+        load::build_device(&f.device, f.grid.diaphragm_nodes).map_err(|e| self.model_error(e))
+    }
+}
+
+/// Runs a study and compares its quantities with the file's references.
+pub fn run(experiment: &Experiment, progress: &dyn Progress) -> Result<StudyOutput, StudyError> {
+    let ctx = Context {
+        experiment,
+        progress,
+    };
+    let mut out = match experiment.file.kind {
+        StudyKind::Resonance => studies::resonance::run(&ctx)?,
+        other => return Err(ctx.analysis_error(format!("kind {} is not built yet", other.name()))),
+    };
+    let f = &experiment.file;
+    for q in &mut out.quantities {
+        if let Some(r) = f.references.iter().find(|r| r.id == q.id) {
+            *q = q
+                .clone()
+                .compared_with(r.paper, r.tolerance, r.note.clone());
+        }
+    }
+    for r in &f.references {
+        if !out.quantities.iter().any(|q| q.id == r.id) {
+            out.warnings.push(format!(
+                "reference `{}` names no quantity this study computes",
+                r.id
+            ));
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,188 @@
+//! From study results to files: the figures (PNG, SVG, CSV), the study's report
+//! section, `results.json` and `REPORT.md` under an output directory.
+//!
+//! Every file goes through [`write_atomic`], so an interrupted run never leaves a
+//! truncated output, and `results.json` is merged: re-running some studies replaces
+//! their numbers and keeps everyone else's (a failed study keeps its previous numbers,
+//! marked stale). `REPORT.md` is rebuilt from the per-study sections on disk, so it
+//! always covers every study that has ever succeeded in this directory.
+
+use crate::experiment::{Experiment, StudyOutput};
+use crate::output::{OutputError, ResultsFile, write_atomic, write_figure_csv};
+use crate::plot::{render_png, render_svg};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// File name of the merged results.
+pub const RESULTS_FILE: &str = "results.json";
+/// File name of the report.
+pub const REPORT_FILE: &str = "REPORT.md";
+/// Folder (inside the output directory) of the per-study report sections.
+pub const SECTIONS_DIR: &str = "sections";
+
+/// Creates `dir` (and parents) if needed.
+pub fn ensure_dir(dir: &Path) -> Result<(), OutputError> {
+    std::fs::create_dir_all(dir).map_err(|source| OutputError::Io {
+        action: "create directory",
+        path: dir.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes a study's figures and its report section; returns the files written.
+pub fn write_study(
+    out_dir: &Path,
+    experiment: &Experiment,
+    output: &StudyOutput,
+    elapsed_s: f64,
+) -> Result<Vec<PathBuf>, OutputError> {
+    ensure_dir(out_dir)?;
+    let sections = out_dir.join(SECTIONS_DIR);
+    ensure_dir(&sections)?;
+    let mut written = vec![];
+    for fig in &output.figures {
+        for (ext, kind) in [("png", 0), ("svg", 1), ("csv", 2)] {
+            let path = out_dir.join(format!("{}.{ext}", fig.id));
+            match kind {
+                0 => render_png(fig, &path)?,
+                1 => render_svg(fig, &path)?,
+                _ => write_figure_csv(fig, &path)?,
+            }
+            written.push(path);
+        }
+    }
+    let f = &experiment.file;
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "<!-- order: {} -->\n## {} — {}\n",
+        f.order, f.id, f.title
+    );
+    if !f.description.trim().is_empty() {
+        let _ = writeln!(md, "{}\n", f.description.trim());
+    }
+    let _ = writeln!(
+        md,
+        "Definition: `{}` · run time {:.2} s\n",
+        experiment.path.display(),
+        elapsed_s
+    );
+    for fig in &output.figures {
+        let _ = writeln!(md, "![{}]({}.png)\n", fig.title, fig.id);
+    }
+    if !output.quantities.is_empty() {
+        let _ = writeln!(
+            md,
+            "| result | reproduced | unit | paper | tolerance | verdict |\n|---|---|---|---|---|---|"
+        );
+        for q in &output.quantities {
+            let paper = q.paper.map_or("—".to_string(), |p| format!("{p}"));
+            let tol = q.tolerance.map_or("—".to_string(), |t| format!("± {t}"));
+            let verdict = match q.pass {
+                Some(true) => "pass",
+                Some(false) => "**MISS**",
+                None => "—",
+            };
+            let _ = writeln!(
+                md,
+                "| `{}` | {} | {} | {paper} | {tol} | {verdict} |",
+                q.id,
+                fmt_value(q.value),
+                q.unit
+            );
+        }
+        md.push('\n');
+    }
+    md.push_str(output.report.trim());
+    md.push_str("\n\n");
+    if !output.warnings.is_empty() {
+        md.push_str("**Warnings**\n\n");
+        for w in &output.warnings {
+            let _ = writeln!(md, "- {w}");
+        }
+        md.push('\n');
+    }
+    let path = sections.join(format!("{}.md", f.id));
+    write_atomic(&path, md.as_bytes())?;
+    written.push(path);
+    Ok(written)
+}
+
+fn fmt_value(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
+        let digits = if v == 0.0 {
+            0
+        } else {
+            (4 - v.abs().log10().floor() as i32).max(0) as usize
+        };
+        format!("{v:.digits$}")
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+/// Merges `results` into `out_dir/results.json` and saves it; returns the merged file.
+pub fn merge_results(out_dir: &Path, results: ResultsFile) -> Result<ResultsFile, OutputError> {
+    ensure_dir(out_dir)?;
+    let path = out_dir.join(RESULTS_FILE);
+    let mut merged = ResultsFile::load_or_default(&path)?;
+    merged.merge(results);
+    merged.save(&path)?;
+    Ok(merged)
+}
+
+/// Rebuilds `REPORT.md` from the results and the per-study sections in `out_dir`.
+pub fn write_report(
+    out_dir: &Path,
+    results: &ResultsFile,
+    timings: &str,
+) -> Result<PathBuf, OutputError> {
+    let sections_dir = out_dir.join(SECTIONS_DIR);
+    let mut sections: Vec<(i32, String, String)> = vec![];
+    if let Ok(entries) = std::fs::read_dir(&sections_dir) {
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.extension().and_then(|x| x.to_str()) != Some("md") {
+                continue;
+            }
+            let Ok(text) = std::fs::read_to_string(&p) else {
+                continue;
+            };
+            let order = text
+                .lines()
+                .next()
+                .and_then(|l| l.strip_prefix("<!-- order: "))
+                .and_then(|l| l.strip_suffix(" -->"))
+                .and_then(|n| n.trim().parse().ok())
+                .unwrap_or(i32::MAX);
+            let name = p
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("")
+                .to_string();
+            sections.push((order, name, text));
+        }
+    }
+    sections.sort();
+    let (pass, miss, info) = results.tally();
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# microjet — reproduction report\n\nLockerby & Carpenter, \"Modeling and Design of Microjet Actuators\" (AIAA J.), \
+         reproduced by `cargo run --bin reproduce`. Generated by {}.\n\n\
+         {pass} numbers within tolerance of the paper, {miss} outside it, {info} without a paper value.\n\n\
+         ## Paper vs reproduced\n\n{}\n",
+        results.generated_by,
+        results.table_markdown()
+    );
+    if !timings.is_empty() {
+        let _ = writeln!(md, "## Run times\n\n{timings}\n");
+    }
+    for (_, _, text) in sections {
+        md.push_str(text.lines().skip(1).collect::<Vec<_>>().join("\n").trim());
+        md.push_str("\n\n");
+    }
+    let path = out_dir.join(REPORT_FILE);
+    write_atomic(&path, md.as_bytes())?;
+    Ok(path)
+}
