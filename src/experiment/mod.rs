@@ -141,7 +141,13 @@ pub fn run(experiment: &Experiment, progress: &dyn Progress) -> Result<StudyOutp
     };
     let mut out = match experiment.file.kind {
         StudyKind::Resonance => studies::resonance::run(&ctx)?,
-        other => return Err(ctx.analysis_error(format!("kind {} is not built yet", other.name()))),
+        StudyKind::Crossing => studies::crossing::run(&ctx)?,
+        StudyKind::StepResponse => studies::step_response::run(&ctx)?,
+        StudyKind::HelmholtzThreshold => studies::helmholtz_threshold::run(&ctx)?,
+        StudyKind::OptimumScaling => studies::optimum_scaling::run(&ctx)?,
+        StudyKind::PztSizing => studies::pzt_sizing::run(&ctx)?,
+        StudyKind::FrequencyResponse => studies::frequency_response::run(&ctx)?,
+        StudyKind::Demands => studies::demands::run(&ctx)?,
     };
     let f = &experiment.file;
     for q in &mut out.quantities {

@@ -2,3 +2,10 @@
 
 pub mod common;
 pub mod resonance;
+pub mod crossing;
+pub mod step_response;
+pub mod helmholtz_threshold;
+pub mod optimum_scaling;
+pub mod pzt_sizing;
+pub mod frequency_response;
+pub mod demands;

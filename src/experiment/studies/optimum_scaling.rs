@@ -1,0 +1,8 @@
+//! Study kind `optimum_scaling` (in development: replaced by its implementation).
+
+use crate::experiment::{Context, StudyError, StudyOutput};
+
+/// Runs the study.
+pub fn run(ctx: &Context<'_>) -> Result<StudyOutput, StudyError> {
+    Err(ctx.analysis_error("the optimum_scaling study is being written"))
+}
