@@ -2,4 +2,5 @@
 //! (frequency responses, peaks, ring-downs). Pure computation, no I/O.
 
 pub mod frequency_response;
+pub mod periodic;
 pub mod search;
