@@ -3,4 +3,5 @@
 
 pub mod frequency_response;
 pub mod periodic;
+pub mod puff;
 pub mod search;

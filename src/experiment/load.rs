@@ -416,10 +416,13 @@ fn check(f: &ExperimentFile, c: &mut Checker<'_>) {
                 format!("is {}; must be a finite number >= 0", r.tolerance),
             );
         }
-        if !r.id.starts_with(&format!("{}.", f.id)) {
+        if r.id.split('.').count() < 2 || r.id.split('.').any(str::is_empty) {
             c.push(
                 format!("reference[{i}].id"),
-                format!("is {:?}; must start with the study id \"{}.\"", r.id, f.id),
+                format!(
+                    "is {:?}; must be a result id such as \"{}.name\"",
+                    r.id, f.id
+                ),
             );
         }
     }
