@@ -38,7 +38,7 @@ enum Variant {
 impl Variant {
     fn label(self) -> String {
         match self {
-            Variant::Dynamic(f) if f == 1.0 => "coupled model, critical damping".into(),
+            Variant::Dynamic(1.0) => "coupled model, critical damping".into(),
             Variant::Dynamic(f) => format!("coupled model, {} × critical damping", sig(f, 2)),
             Variant::Instantaneous => "instantaneous deflection (Eq. 29 limit)".into(),
         }
@@ -214,10 +214,7 @@ fn log_slope(xs: &[f64], ys: &[f64]) -> f64 {
 }
 
 fn g_tag(g_um: f64) -> String {
-    let s = format!(
-        "{}",
-        sig(g_um, 4).trim_end_matches('0').trim_end_matches('.')
-    );
+    let s = sig(g_um, 4).trim_end_matches('0').trim_end_matches('.').to_string();
     s.replace('.', "p")
 }
 
