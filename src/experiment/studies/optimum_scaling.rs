@@ -214,8 +214,25 @@ fn log_slope(xs: &[f64], ys: &[f64]) -> f64 {
 }
 
 fn g_tag(g_um: f64) -> String {
-    let s = sig(g_um, 4).trim_end_matches('0').trim_end_matches('.').to_string();
+    // Shortest decimal form ("2.5", "625"), with the point spelled "p" so that result
+    // ids keep a single "." between study and name.
+    let mut s = sig(g_um, 4);
+    if s.contains('.') {
+        s = s.trim_end_matches('0').trim_end_matches('.').to_string();
+    }
     s.replace('.', "p")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn g_tags_are_short_and_dot_free() {
+        assert_eq!(super::g_tag(1.0), "1");
+        assert_eq!(super::g_tag(2.5), "2p5");
+        assert_eq!(super::g_tag(625.0), "625");
+        assert_eq!(super::g_tag(1000.0), "1000");
+        assert_eq!(super::g_tag(0.25), "0p25");
+    }
 }
 
 /// Runs the study.
