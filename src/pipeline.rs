@@ -175,6 +175,20 @@ pub fn write_report(
         results.generated_by,
         results.table_markdown()
     );
+    let _ = writeln!(
+        md,
+        "## Choices the paper leaves open\n\n\
+         * **d31** of the PZT: {} pm/V, PZT-5A (the paper's E_p = 63 GPa is PZT-5A's modulus); an experiment file \
+           may override it (`d31_pm_per_v`).\n\
+         * **Drive amplitude**: a field of {} V/µm across the PZT unless a file says otherwise (20 V on the Crook \
+           device); a fixed field keeps the deflection ∝ g across the pressure-jump scales.\n\
+         * **Drive frequency** of Figs. 3–4, **whose dV/dt** the incompressible solution uses, the \
+           **pressure-jump damping** and the **Helmholtz-oscillation criterion**: each study's section names its \
+           choice and shows how its headline number moves with the alternatives.\n\
+         * **Jet velocity** Ū is the cross-section mean of the outlet velocity u₂ (Eq. 10) throughout.\n",
+        crate::model::device::PZT5A_D31 * 1e12,
+        crate::model::device::DRIVE_FIELD * 1e-6
+    );
     if !timings.is_empty() {
         let _ = writeln!(md, "## Run times\n\n{timings}\n");
     }
