@@ -3,5 +3,6 @@
 
 pub mod frequency_response;
 pub mod periodic;
+pub mod profiles;
 pub mod puff;
 pub mod search;
