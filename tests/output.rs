@@ -370,7 +370,7 @@ fn results_save_load_and_tables() {
     );
     assert!(text.contains("FAILED: diverged"), "{text}");
     assert!(
-        text.contains("1 passed, 1 failed, 1 without a reference value"),
+        text.contains("1 within tolerance of the paper, 1 outside it, 1 without a paper value"),
         "{text}"
     );
 

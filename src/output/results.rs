@@ -340,7 +340,7 @@ impl ResultsFile {
         }
         let (pass, fail, none) = self.tally();
         out.push_str(&format!(
-            "\n{pass} passed, {fail} failed, {none} without a reference value\n"
+            "\n{pass} within tolerance of the paper, {fail} outside it, {none} without a paper value\n"
         ));
         out
     }
