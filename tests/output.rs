@@ -355,7 +355,7 @@ fn results_save_load_and_tables() {
     );
     // Aligned: the verdict column starts at the same character in every row.
     let col = lines[0].find("verdict").expect("verdict column");
-    for (line, verdict) in lines[2..5].iter().zip(["PASS", "FAIL (stale)", "—"]) {
+    for (line, verdict) in lines[2..5].iter().zip(["PASS", "MISS (stale)", "—"]) {
         assert_eq!(
             line.chars()
                 .skip(col)

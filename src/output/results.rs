@@ -380,7 +380,7 @@ impl ResultsFile {
                 };
                 let verdict = match q.pass {
                     Some(true) => "PASS",
-                    Some(false) => "FAIL",
+                    Some(false) => "MISS",
                     None => "—",
                 };
                 vec![
