@@ -59,3 +59,29 @@ pub fn oscillating_root(
     }
     None
 }
+
+/// The radius above which the exact linear resonator oscillates (its analogue of Eq. 20), m.
+///
+/// For real s = −νx²/R² (0 < x < j₀,₁, the first zero of J₀) the argument z of G is real
+/// and G(x) = 1 − 2J₁(x)/(xJ₀(x)) < 0, so F(s) = 0 reads φ(x) = κ with
+/// φ(x) = −G(x)/x⁴ and κ = ν²lV/(πR⁶kT). φ → ∞ at both ends of the interval: two real
+/// (overdamped) roots exist while κ ≥ min φ, and they merge into the oscillating pair
+/// when κ falls below it. The threshold is therefore R = (ν²lV/(πkT·min φ))^(1/6).
+/// The parabolic profile of Eq. 14 has φ = (3/4)/(x²(6 − x²)), whose minimum 1/12 at
+/// x² = 3 gives Eq. 20; the Womersley φ has its minimum ≈ 1/11.80 at x ≈ 1.710, so the
+/// exact threshold is (11.80/12)^(1/6) ≈ 0.9972 of Eq. 20 whatever the device.
+pub fn threshold_radius(air: &Air, length: f64, volume: f64) -> crate::error::Result<f64> {
+    air.validate()?;
+    crate::error::require_positive("orifice_length", length)?;
+    crate::error::require_positive("cavity_volume", volume)?;
+    let phi = |x: f64| -> Result<f64, std::convert::Infallible> {
+        let z = Complex::new(x, 0.0);
+        let g = Complex::ONE - (j1(z) / (z * j0(z))).scale(2.0);
+        // Maximise −φ.
+        Ok(g.re / x.powi(4))
+    };
+    // The minimum lies well inside (0, j₀,₁ ≈ 2.405): φ is convex there.
+    let Ok((_, neg_min)) = crate::analysis::search::golden_max(phi, 1.0, 2.3, 1e-9);
+    let nu = air.kinematic_viscosity;
+    Ok((nu * nu * length * volume / (std::f64::consts::PI * air.kt() * -neg_min)).powf(1.0 / 6.0))
+}

@@ -499,7 +499,42 @@ fn check_kind(f: &ExperimentFile, c: &mut Checker<'_>) {
         for r in &s.orifice_radii_um {
             c.positive("step_response.orifice_radii_um", Some(*r));
         }
-        c.positive("step_response.duration_us", Some(s.duration_us));
+        c.positive("step_response.duration_us", s.duration_us);
+        c.positive(
+            "step_response.puff_time_constants",
+            Some(s.puff_time_constants),
+        );
+        c.positive("step_response.helmholtz_periods", Some(s.helmholtz_periods));
+        if !(s.criterion.is_finite() && s.criterion > 0.0 && s.criterion < 1.0) {
+            c.push(
+                "step_response.criterion",
+                format!(
+                    "is {}; must be in (0, 1) (a fraction of Ū_max)",
+                    s.criterion
+                ),
+            );
+        }
+        if !(s.puff_level.is_finite() && s.puff_level > 0.0 && s.puff_level < 1.0) {
+            c.push(
+                "step_response.puff_level",
+                format!(
+                    "is {}; must be in (0, 1) (a fraction of Ū_max)",
+                    s.puff_level
+                ),
+            );
+        }
+        if !(10..=1_000_000).contains(&s.max_points) {
+            c.push(
+                "step_response.max_points",
+                format!("is {}; must be an integer in [10, 1000000]", s.max_points),
+            );
+        }
+        if f.drive.waveform != WaveformKind::Step {
+            c.push(
+                "drive.waveform",
+                "a step_response study drives a pressure jump: waveform must be \"step\"",
+            );
+        }
     }
     if let Some(s) = &f.helmholtz_threshold {
         c.range(
@@ -508,18 +543,47 @@ fn check_kind(f: &ExperimentFile, c: &mut Checker<'_>) {
             1e-3,
             1e9,
         );
-        c.positive("helmholtz_threshold.criterion", Some(s.criterion));
-        for v in &s.sensitivity_criteria {
-            c.positive("helmholtz_threshold.sensitivity_criteria", Some(*v));
+        if let Some(z) = &s.zoom_radius_um {
+            c.range("helmholtz_threshold.zoom_radius_um", z, 1e-3, 1e9);
         }
-        c.positive(
-            "helmholtz_threshold.helmholtz_periods",
-            Some(s.helmholtz_periods),
-        );
+        for (name, v) in std::iter::once(("criterion", &s.criterion)).chain(
+            s.sensitivity_criteria
+                .iter()
+                .map(|v| ("sensitivity_criteria", v)),
+        ) {
+            if !(v.is_finite() && *v > 0.0 && *v < 1.0) {
+                c.push(
+                    format!("helmholtz_threshold.{name}"),
+                    format!("is {v}; must be in (0, 1) (a fraction of Ū_max)"),
+                );
+            }
+        }
+        for v in std::iter::once(&s.helmholtz_periods).chain(&s.sensitivity_helmholtz_periods) {
+            if !(v.is_finite() && *v > 0.0 && *v <= 1000.0) {
+                c.push(
+                    "helmholtz_threshold.helmholtz_periods",
+                    format!("is {v}; must be in (0, 1000]"),
+                );
+            }
+        }
+        for n in &s.sensitivity_steps_per_period {
+            if !(10..=1_000_000).contains(n) {
+                c.push(
+                    "helmholtz_threshold.sensitivity_steps_per_period",
+                    format!("is {n}; must be an integer in [10, 1000000]"),
+                );
+            }
+        }
         c.positive(
             "helmholtz_threshold.bisection_tolerance_um",
             Some(s.bisection_tolerance_um),
         );
+        if f.drive.waveform != WaveformKind::Step {
+            c.push(
+                "drive.waveform",
+                "a helmholtz_threshold study drives a pressure jump: waveform must be \"step\"",
+            );
+        }
     }
     if let Some(s) = &f.optimum_scaling {
         if s.g_um.is_empty() {

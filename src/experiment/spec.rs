@@ -386,41 +386,101 @@ fn default_max_cycles() -> usize {
 }
 
 /// `[step_response]`: Fig. 5.
+///
+/// The time step, when the grid leaves it to the study, is the shortest of the plate's
+/// mode-1 period and the Helmholtz periods (Eq. 13) of the radii, divided by
+/// `grid.steps_per_period`. The duration, unless given, is the longest over the radii of
+/// `puff_time_constants` slow roots of Eq. 17 and `helmholtz_periods` periods of Eq. 13.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StepResponseSpec {
     /// Orifice radii, µm (one panel each).
     pub orifice_radii_um: Vec<f64>,
-    /// Simulated duration, µs.
-    pub duration_us: f64,
+    /// Simulated duration, µs (None: from the time scales, see above).
+    #[serde(default)]
+    pub duration_us: Option<f64>,
+    /// Duration in puff time constants (slow root of Eq. 17), at the radius where it is
+    /// longest (the smallest).
+    #[serde(default = "default_step_puff_time_constants")]
+    pub puff_time_constants: f64,
+    /// Duration in Helmholtz periods (Eq. 13), at the radius where it is longest.
+    #[serde(default = "default_step_helmholtz_periods")]
+    pub helmholtz_periods: f64,
+    /// A radius oscillates when, after the velocity peak, Ū < −criterion·Ū_max (the
+    /// Fig. 6 criterion; the dip of Eq. 10 at the step itself does not count).
+    pub criterion: f64,
+    /// The puff lasts while Ū ≥ `puff_level`·Ū_max (0.5: full width at half maximum).
+    #[serde(default = "default_puff_level")]
+    pub puff_level: f64,
+    /// Most points kept per plotted series (evenly in time, every k-th step); the CSV is
+    /// also a u(t) boundary condition, so it stays uniformly sampled.
+    #[serde(default = "default_max_points")]
+    pub max_points: usize,
+}
+
+fn default_step_puff_time_constants() -> f64 {
+    5.0
+}
+
+fn default_step_helmholtz_periods() -> f64 {
+    4.0
+}
+
+fn default_puff_level() -> f64 {
+    0.5
+}
+
+fn default_max_points() -> usize {
+    2000
 }
 
 /// `[helmholtz_threshold]`: Fig. 6.
+///
+/// Every run lasts `helmholtz_periods` periods of Eq. 13 at Eq. 20's threshold radius,
+/// the slowest oscillation that matters for the onset; the time step is the plate's
+/// mode-1 period over `grid.steps_per_period` unless the grid gives one.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HelmholtzThresholdSpec {
     /// Orifice radii plotted, µm.
     pub orifice_radius_um: RangeSpec,
+    /// Finer radii near the onset, µm: the inflow-ratio panel and the brackets of the
+    /// bisections (None: the bisections are bracketed by `orifice_radius_um`).
+    #[serde(default)]
+    pub zoom_radius_um: Option<RangeSpec>,
     /// Inflow counts as Helmholtz oscillation when, after the velocity peak,
     /// Ū < −criterion·Ū_max.
     pub criterion: f64,
     /// Other criteria reported for sensitivity.
     #[serde(default)]
     pub sensitivity_criteria: Vec<f64>,
-    /// Simulated duration in Helmholtz periods (Eq. 13) at the largest radius.
+    /// Simulated duration in Helmholtz periods (Eq. 13) at Eq. 20's threshold radius.
     #[serde(default = "default_helmholtz_periods")]
     pub helmholtz_periods: f64,
-    /// Bisection tolerance, µm.
+    /// Other durations (same unit) reported for sensitivity.
+    #[serde(default)]
+    pub sensitivity_helmholtz_periods: Vec<f64>,
+    /// Other `grid.steps_per_period` reported for sensitivity.
+    #[serde(default)]
+    pub sensitivity_steps_per_period: Vec<usize>,
+    /// Bisection tolerance (final bracket width), µm.
     #[serde(default = "default_bisection_um")]
     pub bisection_tolerance_um: f64,
+    /// Also simulate the rigid-diaphragm cavity released from Eq. 29's pressure jump.
+    #[serde(default = "default_rigid_diaphragm")]
+    pub rigid_diaphragm: bool,
+}
+
+fn default_rigid_diaphragm() -> bool {
+    true
 }
 
 fn default_helmholtz_periods() -> f64 {
-    3.0
+    4.0
 }
 
 fn default_bisection_um() -> f64 {
-    0.5
+    0.05
 }
 
 /// `[optimum_scaling]`: Figs. 7 and 8.
