@@ -73,7 +73,15 @@ mod tests {
         let v = device.reference_voltage();
         let mut a = Actuator::new(device, SimulationConfig::new(2.5e-6)).unwrap();
         let mut rec = ProfileRecorder::new(vec![0.5e-3, 0.1e-3]);
-        a.run(&Waveform::Sine { amplitude: v, frequency: 1364.0 }, 0.6e-3, &mut rec).unwrap();
+        a.run(
+            &Waveform::Sine {
+                amplitude: v,
+                frequency: 1364.0,
+            },
+            0.6e-3,
+            &mut rec,
+        )
+        .unwrap();
         assert_eq!(rec.snapshots.len(), 2);
         let s = &rec.snapshots[1];
         assert!((s.time - 0.5e-3).abs() <= 2.5e-6);
