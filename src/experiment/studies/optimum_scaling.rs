@@ -223,18 +223,6 @@ fn g_tag(g_um: f64) -> String {
     s.replace('.', "p")
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn g_tags_are_short_and_dot_free() {
-        assert_eq!(super::g_tag(1.0), "1");
-        assert_eq!(super::g_tag(2.5), "2p5");
-        assert_eq!(super::g_tag(625.0), "625");
-        assert_eq!(super::g_tag(1000.0), "1000");
-        assert_eq!(super::g_tag(0.25), "0p25");
-    }
-}
-
 /// Runs the study.
 pub fn run(ctx: &Context<'_>) -> Result<StudyOutput, StudyError> {
     let f = &ctx.experiment.file;
@@ -594,4 +582,16 @@ pub fn run(ctx: &Context<'_>) -> Result<StudyOutput, StudyError> {
         report,
         warnings: vec![],
     })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn g_tags_are_short_and_dot_free() {
+        assert_eq!(super::g_tag(1.0), "1");
+        assert_eq!(super::g_tag(2.5), "2p5");
+        assert_eq!(super::g_tag(625.0), "625");
+        assert_eq!(super::g_tag(1000.0), "1000");
+        assert_eq!(super::g_tag(0.25), "0p25");
+    }
 }
