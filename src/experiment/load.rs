@@ -541,6 +541,53 @@ fn check_kind(f: &ExperimentFile, c: &mut Checker<'_>) {
     if let Some(s) = &f.pzt_sizing {
         c.range("pzt_sizing.thickness_um", &s.thickness_um, 1e-3, 1e6);
         c.range("pzt_sizing.radius_mm", &s.radius_mm, 1e-6, 1e6);
+        c.positive("pzt_sizing.field_v_per_um", Some(s.field_v_per_um));
+        c.positive("pzt_sizing.voltage_v", Some(s.voltage_v));
+        if !(3..=10_000).contains(&s.scan_points) {
+            c.push(
+                "pzt_sizing.scan_points",
+                format!("is {}; must be an integer in [3, 10000]", s.scan_points),
+            );
+        }
+        c.positive(
+            "pzt_sizing.thickness_tolerance_um",
+            Some(s.thickness_tolerance_um),
+        );
+        c.positive(
+            "pzt_sizing.radius_tolerance_mm",
+            Some(s.radius_tolerance_mm),
+        );
+        for n in &s.sensitivity_nodes {
+            if !(4..=100_000).contains(n) {
+                c.push(
+                    "pzt_sizing.sensitivity_nodes",
+                    format!("has {n}; each must be an integer in [4, 100000]"),
+                );
+            }
+        }
+        for nu in &s.sensitivity_poisson_ratios {
+            if !(nu.is_finite() && *nu > -1.0 && *nu < 0.5) {
+                c.push(
+                    "pzt_sizing.sensitivity_poisson_ratios",
+                    format!("has {nu}; each must be in (-1, 0.5)"),
+                );
+            }
+        }
+        let rd_mm = f.device.diaphragm_radius_mm.or(match f.device.preset {
+            Preset::Crook => Some(Device::crook().diaphragm.radius * 1e3),
+            Preset::PressureJump => f.device.g_um.map(|g| 50.0 * g * 1e-3),
+        });
+        if let Some(rd) = rd_mm
+            && s.radius_mm.to >= rd
+        {
+            c.push(
+                "pzt_sizing.radius_mm.to",
+                format!(
+                    "is {}; must be below the diaphragm radius ({rd} mm): a PZT edge on the clamp does no work",
+                    s.radius_mm.to
+                ),
+            );
+        }
     }
     if let Some(s) = &f.frequency_response {
         c.range(
@@ -555,14 +602,91 @@ fn check_kind(f: &ExperimentFile, c: &mut Checker<'_>) {
                 format!("is {}; must be an integer in [1, 1000]", s.periods),
             );
         }
+        if !(s.settle_e_folds.is_finite() && (1.0..=100.0).contains(&s.settle_e_folds)) {
+            c.push(
+                "frequency_response.settle_e_folds",
+                format!("is {}; must be in [1, 100]", s.settle_e_folds),
+            );
+        }
+        c.positive(
+            "frequency_response.peak_tolerance_hz",
+            Some(s.peak_tolerance_hz),
+        );
+        if !(s.settle_check_factor.is_finite() && s.settle_check_factor <= 100.0) {
+            c.push(
+                "frequency_response.settle_check_factor",
+                format!(
+                    "is {}; must be finite and <= 100 (<= 1 disables the check)",
+                    s.settle_check_factor
+                ),
+            );
+        }
+        if f.drive.waveform != WaveformKind::Sine {
+            c.push(
+                "drive.waveform",
+                "a frequency_response study drives a sine: waveform must be \"sine\"",
+            );
+        }
+        if f.drive.frequency.is_some() {
+            c.push(
+                "drive.frequency",
+                "a frequency_response study sweeps the frequency: leave drive.frequency out",
+            );
+        }
     }
     if let Some(s) = &f.demands {
-        c.positive("demands.freestream_velocity", Some(s.freestream_velocity));
-        c.positive("demands.friction_velocity", Some(s.friction_velocity));
-        c.positive(
-            "demands.kinematic_viscosity_mm2_per_s",
-            Some(s.kinematic_viscosity_mm2_per_s),
+        for (name, v) in [
+            ("demands.freestream_velocity", s.freestream_velocity),
+            ("demands.friction_velocity", s.friction_velocity),
+            (
+                "demands.kinematic_viscosity_mm2_per_s",
+                s.kinematic_viscosity_mm2_per_s,
+            ),
+            (
+                "demands.streak_spacing_wall_units",
+                s.streak_spacing_wall_units,
+            ),
+            (
+                "demands.streak_length_per_spacing",
+                s.streak_length_per_spacing,
+            ),
+            (
+                "demands.max_orifice_diameter_wall_units",
+                s.max_orifice_diameter_wall_units,
+            ),
+            (
+                "demands.burst_angular_frequency_wall_units",
+                s.burst_angular_frequency_wall_units,
+            ),
+            (
+                "demands.burst_periods_per_actuation",
+                s.burst_periods_per_actuation,
+            ),
+            ("demands.mean_free_path_um", s.mean_free_path_um),
+        ] {
+            c.positive(name, Some(v));
+        }
+        c.range(
+            "demands.orifice_diameter_um",
+            &s.orifice_diameter_um,
+            1e-9,
+            1e9,
         );
+        if !s.orifice_diameter_um.log {
+            c.push(
+                "demands.orifice_diameter_um.log",
+                "the Knudsen-number figure is log-log: set log = true",
+            );
+        }
+        for (i, m) in s.marked_orifices.iter().enumerate() {
+            c.positive(
+                &format!("demands.marked_orifices[{i}].diameter_um"),
+                Some(m.diameter_um),
+            );
+        }
+        if let Some(r) = &s.friction_velocity_sweep {
+            c.range("demands.friction_velocity_sweep", r, 1e-9, 1e6);
+        }
     }
 }
 

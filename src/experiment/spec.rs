@@ -453,17 +453,89 @@ fn default_puff_durations() -> f64 {
     4.0
 }
 
-/// `[pzt_sizing]`.
+/// What "overall deflection" a `pzt_sizing` study maximises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DeflectionMetric {
+    /// Centre deflection w(0).
+    Centre,
+    /// Swept volume ∫w dA (what pushes gas through the orifice).
+    SweptVolume,
+}
+
+/// What a `pzt_sizing` study holds fixed while the PZT thickness changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DriveConstraint {
+    /// The field V/t_p (a PZT is limited by the field it sustains before depoling).
+    FixedField,
+    /// The voltage V (a thinner PZT then sees a larger field).
+    FixedVoltage,
+}
+
+/// How a `pzt_sizing` study searches the two PZT dimensions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SizingSearch {
+    /// t_p at the device's own R_p, and R_p at the device's own t_p.
+    OneAtATime,
+    /// t_p and R_p together (nested golden-section searches).
+    Joint,
+}
+
+/// `[pzt_sizing]`: the PZT thickness and radius of largest static deflection
+/// (paper, "Model Validation"). Every combination of metric × constraint × search is
+/// computed; the `headline_*` fields pick the one compared with the paper.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PztSizingSpec {
-    /// PZT thicknesses, µm.
+    /// PZT thicknesses of the plotted sweeps and of the coarse search, µm.
     pub thickness_um: RangeSpec,
-    /// PZT radii, mm.
+    /// PZT radii of the plotted sweeps and of the coarse search, mm (< R_d).
     pub radius_mm: RangeSpec,
+    /// The field of the fixed-field variants, V/µm (scales the deflection only).
+    pub field_v_per_um: f64,
+    /// The voltage of the fixed-voltage variants, V (scales the deflection only).
+    pub voltage_v: f64,
+    /// Headline: which deflection is maximised.
+    pub headline_metric: DeflectionMetric,
+    /// Headline: what is held fixed.
+    pub headline_constraint: DriveConstraint,
+    /// Headline: one dimension at a time or both together.
+    pub headline_search: SizingSearch,
+    /// Points of the coarse scan over each range that brackets every inner search
+    /// (best R_p at given t_p, best t_p at given R_p) before its golden-section refinement.
+    #[serde(default = "default_scan_points")]
+    pub scan_points: usize,
+    /// Golden-section tolerance on t_p, µm.
+    #[serde(default = "default_thickness_tolerance")]
+    pub thickness_tolerance_um: f64,
+    /// Golden-section tolerance on R_p, mm.
+    #[serde(default = "default_radius_tolerance_mm")]
+    pub radius_tolerance_mm: f64,
+    /// Sensitivity: the headline recomputed on these plate grids (N_d).
+    #[serde(default)]
+    pub sensitivity_nodes: Vec<usize>,
+    /// Sensitivity: the headline recomputed with these effective Poisson ratios of the
+    /// laminate in place of the model's D₁₂/D₁₁ (B_e of Eq. 4 rescaled by (1 − ν_e²)).
+    #[serde(default)]
+    pub sensitivity_poisson_ratios: Vec<f64>,
 }
 
-/// `[frequency_response]`.
+fn default_scan_points() -> usize {
+    9
+}
+
+fn default_thickness_tolerance() -> f64 {
+    0.01
+}
+
+fn default_radius_tolerance_mm() -> f64 {
+    1e-3
+}
+
+/// `[frequency_response]`: steady-state jet velocity of the coupled actuator under a
+/// sine drive, over a range of drive frequencies.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrequencyResponseSpec {
@@ -472,9 +544,43 @@ pub struct FrequencyResponseSpec {
     /// Drive periods measured after settling.
     #[serde(default = "default_periods")]
     pub periods: usize,
+    /// Settling time in e-folding times of the slowest free decay (plate mode 1 or
+    /// the Helmholtz mode): the start-up transient falls by e^-settle_e_folds.
+    #[serde(default = "default_settle_e_folds")]
+    pub settle_e_folds: f64,
+    /// Golden-section tolerance of the refined peak frequencies, Hz.
+    #[serde(default = "default_response_peak_tolerance")]
+    pub peak_tolerance_hz: f64,
+    /// Convergence check: the peaks are re-run with the settling time multiplied by
+    /// this factor (≤ 1: no check).
+    #[serde(default = "default_settle_check_factor")]
+    pub settle_check_factor: f64,
 }
 
-/// `[demands]`: flight conditions.
+fn default_settle_e_folds() -> f64 {
+    12.0
+}
+
+fn default_response_peak_tolerance() -> f64 {
+    0.5
+}
+
+fn default_settle_check_factor() -> f64 {
+    2.0
+}
+
+/// An orifice marked on the Knudsen-number figure of a `demands` study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarkedOrifice {
+    /// Legend text.
+    pub label: String,
+    /// Orifice diameter, µm.
+    pub diameter_um: f64,
+}
+
+/// `[demands]`: flight conditions and the wall-unit rules of targeted control
+/// (paper, "Demands of Targeted Control"), evaluated by `crate::demands`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DemandsSpec {
@@ -484,4 +590,24 @@ pub struct DemandsSpec {
     pub friction_velocity: f64,
     /// Kinematic viscosity, mm²/s.
     pub kinematic_viscosity_mm2_per_s: f64,
+    /// Mean spanwise streak spacing, wall units ν/v*.
+    pub streak_spacing_wall_units: f64,
+    /// Streak length as a multiple of the spacing.
+    pub streak_length_per_spacing: f64,
+    /// Largest orifice diameter that targets single streaks, wall units.
+    pub max_orifice_diameter_wall_units: f64,
+    /// Burst angular frequency in wall units ω⁺ = ων/v*² (the paper's "f⁺"; see
+    /// `crate::demands` for why it is read as angular).
+    pub burst_angular_frequency_wall_units: f64,
+    /// Burst periods between two firings of one device.
+    pub burst_periods_per_actuation: f64,
+    /// Mean free path of air λ, µm (Eq. 6).
+    pub mean_free_path_um: f64,
+    /// Orifice diameters of the Knudsen-number figure, µm.
+    pub orifice_diameter_um: RangeSpec,
+    /// Orifices marked on the Knudsen-number figure.
+    #[serde(default)]
+    pub marked_orifices: Vec<MarkedOrifice>,
+    /// Friction velocities of the scaling figure, m/s (None: no scaling figure).
+    pub friction_velocity_sweep: Option<RangeSpec>,
 }
