@@ -1002,12 +1002,13 @@ fn report(
     let _ = writeln!(
         r,
         "\n\n**Design remark.** The paper's precept — make the diaphragm's frequency equal to the Helmholtz \
-         frequency — would, by Eq. 13, need R_o = {} mm for this cavity; Crook et al.'s optimum orifice \
-         (0.5 ± 0.05 mm) and this device's R_o = {} mm put the resonator {} % below the plate, and the coupling \
-         moves the jet peak further down, to {} Hz.",
+         frequency — would, by Eq. 13, need R_o = {} mm for this cavity (Crook et al. measured the best orifice at \
+         0.5 ± 0.05 mm). At this device's R_o = {} mm Eq. 13 puts the resonator {} % {} the plate, and the \
+         coupling moves the jet peak to {} Hz.",
         sig(d.matching_radius * 1e3, 3),
         sig(device.orifice.radius * 1e3, 3),
         sig(100.0 * (d.f_n - res.eq13_hz).abs() / d.f_n, 3),
+        if resonator_below { "below" } else { "above" },
         sig(main.frequency, 4),
     );
     r
