@@ -13,6 +13,7 @@ pub mod analysis;
 pub mod closed_form;
 pub mod complex;
 pub mod demands;
+pub mod design;
 pub mod error;
 pub mod experiment;
 pub mod figure;

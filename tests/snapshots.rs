@@ -83,7 +83,10 @@ fn experiment_files() -> Vec<PathBuf> {
 #[test]
 fn every_study_matches_its_snapshot_and_headlines_are_within_tolerance() {
     let files = experiment_files();
-    assert!(files.len() >= 4, "expected the paper's studies in experiments/");
+    assert!(
+        files.len() >= 4,
+        "expected the paper's studies in experiments/"
+    );
     let mut settings = insta::Settings::clone_current();
     settings.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
     settings.set_prepend_module_to_snapshot(false);
@@ -91,20 +94,30 @@ fn every_study_matches_its_snapshot_and_headlines_are_within_tolerance() {
     let mut failures = vec![];
     for path in files {
         let exp = experiment::load(&path).unwrap_or_else(|e| panic!("{e}"));
-        let out = experiment::run(&exp, &NoProgress).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let out = experiment::run(&exp, &NoProgress)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         for q in &out.quantities {
             if HEADLINES.contains(&q.id.as_str()) {
                 headline_seen.push(q.id.clone());
                 if q.pass != Some(true) {
-                    failures.push(format!("{} = {} (paper {:?} ± {:?})", q.id, q.value, q.paper, q.tolerance));
+                    failures.push(format!(
+                        "{} = {} (paper {:?} ± {:?})",
+                        q.id, q.value, q.paper, q.tolerance
+                    ));
                 }
             }
         }
         let text = summary(&out);
         settings.bind(|| insta::assert_snapshot!(exp.file.id.clone(), text));
     }
-    assert!(failures.is_empty(), "headline numbers outside tolerance: {failures:#?}");
+    assert!(
+        failures.is_empty(),
+        "headline numbers outside tolerance: {failures:#?}"
+    );
     for h in HEADLINES {
-        assert!(headline_seen.iter().any(|s| s == h), "headline {h} was not computed by any study");
+        assert!(
+            headline_seen.iter().any(|s| s == h),
+            "headline {h} was not computed by any study"
+        );
     }
 }

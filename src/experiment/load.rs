@@ -312,6 +312,7 @@ fn check(f: &ExperimentFile, c: &mut Checker<'_>) {
         (StudyKind::PztSizing, f.pzt_sizing.is_some()),
         (StudyKind::FrequencyResponse, f.frequency_response.is_some()),
         (StudyKind::Demands, f.demands.is_some()),
+        (StudyKind::Design, f.design.is_some()),
     ];
     for (kind, has) in present {
         if kind == f.kind && !has {
@@ -559,6 +560,9 @@ fn check_kind(f: &ExperimentFile, c: &mut Checker<'_>) {
             );
         }
     }
+    if let Some(s) = &f.design {
+        check_design(f, s, c);
+    }
     if let Some(s) = &f.demands {
         c.positive("demands.freestream_velocity", Some(s.freestream_velocity));
         c.positive("demands.friction_velocity", Some(s.friction_velocity));
@@ -566,6 +570,234 @@ fn check_kind(f: &ExperimentFile, c: &mut Checker<'_>) {
             "demands.kinematic_viscosity_mm2_per_s",
             Some(s.kinematic_viscosity_mm2_per_s),
         );
+    }
+}
+
+/// Checks of a `[design]` table.
+fn check_design(f: &ExperimentFile, s: &DesignSpec, c: &mut Checker<'_>) {
+    let r = &s.requirements;
+    for (name, v) in [
+        ("min_damping_ratio", r.min_damping_ratio),
+        (
+            "max_orifice_diameter_wall_units",
+            r.max_orifice_diameter_wall_units,
+        ),
+        (
+            "max_diaphragm_diameter_wall_units",
+            r.max_diaphragm_diameter_wall_units,
+        ),
+        ("max_knudsen", r.max_knudsen),
+        ("min_length_to_radius", r.min_length_to_radius),
+        (
+            "max_response_time_burst_periods",
+            r.max_response_time_burst_periods,
+        ),
+        ("diaphragm_response_radians", r.diaphragm_response_radians),
+        (
+            "min_mode1_frequency_burst_multiples",
+            r.min_mode1_frequency_burst_multiples,
+        ),
+        ("max_deflection_to_thickness", r.max_deflection_to_thickness),
+        ("max_drive_voltage_v", r.max_drive_voltage_v),
+    ] {
+        c.positive(&format!("design.requirements.{name}"), v);
+    }
+    for (name, v) in [
+        ("max_area_ratio", r.max_area_ratio),
+        ("max_compression", r.max_compression),
+    ] {
+        if let Some(v) = v
+            && !(v.is_finite() && v > 0.0 && v < 1.0)
+        {
+            c.push(
+                format!("design.requirements.{name}"),
+                format!("is {v}; must be in (0, 1)"),
+            );
+        }
+    }
+    let wall_units = r.max_orifice_diameter_wall_units.is_some()
+        || r.max_diaphragm_diameter_wall_units.is_some()
+        || r.max_response_time_burst_periods.is_some()
+        || r.min_mode1_frequency_burst_multiples.is_some();
+    match &s.flight {
+        Some(fl) => {
+            c.positive(
+                "design.flight.freestream_velocity",
+                Some(fl.freestream_velocity),
+            );
+            c.positive(
+                "design.flight.friction_velocity",
+                Some(fl.friction_velocity),
+            );
+            c.positive(
+                "design.flight.kinematic_viscosity_mm2_per_s",
+                Some(fl.kinematic_viscosity_mm2_per_s),
+            );
+        }
+        None if wall_units => c.push(
+            "design.flight",
+            "requirements in wall units or burst periods need a [design.flight] table",
+        ),
+        None => {}
+    }
+    if r.max_response_time_burst_periods.is_some() && r.diaphragm_response_radians.is_none() {
+        c.push(
+            "design.requirements.diaphragm_response_radians",
+            "the response-time requirement needs the diaphragm's k_d (tau_d = k_d/omega_1)",
+        );
+    }
+    let b = &s.bounds;
+    for (name, v) in [
+        ("orifice_radius_um", b.orifice_radius_um),
+        ("orifice_length_um", b.orifice_length_um),
+        ("cavity_height_um", b.cavity_height_um),
+        ("diaphragm_radius_um", b.diaphragm_radius_um),
+        ("diaphragm_thickness_um", b.diaphragm_thickness_um),
+    ] {
+        if let Some([lo, hi]) = v
+            && !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < hi)
+        {
+            c.push(
+                format!("design.bounds.{name}"),
+                format!("is [{lo}, {hi}]; must be [min, max] with 0 < min < max"),
+            );
+        }
+    }
+    if !(1..=10_000).contains(&s.max_refinements) {
+        c.push(
+            "design.max_refinements",
+            format!("is {}; must be an integer in [1, 10000]", s.max_refinements),
+        );
+    }
+    c.positive("design.refinement_tolerance", Some(s.refinement_tolerance));
+    if s.study != DesignStudy::HelmholtzOrifice {
+        if f.drive.waveform != WaveformKind::Step || f.drive.field_v_per_um.is_none() {
+            c.push(
+                "drive",
+                "a design study drives a pressure-jump actuator: waveform = \"step\" with field_v_per_um",
+            );
+        }
+        if f.drive.amplitude_v.is_some() {
+            c.push(
+                "drive.amplitude_v",
+                "the design scales the PZT, so the drive is a field (field_v_per_um), not a voltage",
+            );
+        }
+    }
+    match (s.study, &s.helmholtz) {
+        (DesignStudy::HelmholtzOrifice, None) => c.push(
+            "design.helmholtz",
+            "study = \"helmholtz_orifice\" needs a [design.helmholtz] table",
+        ),
+        (DesignStudy::HelmholtzOrifice, Some(h)) => {
+            if h.g_um.is_empty() && !h.crook {
+                c.push(
+                    "design.helmholtz.g_um",
+                    "list at least one scale (or crook = true)",
+                );
+            }
+            for g in &h.g_um {
+                c.positive("design.helmholtz.g_um", Some(*g));
+            }
+            c.positive(
+                "design.helmholtz.correction_factor",
+                Some(h.correction_factor),
+            );
+            if r.min_damping_ratio.is_none() {
+                c.push(
+                    "design.requirements.min_damping_ratio",
+                    "the Helmholtz-limited orifice needs min_damping_ratio (1 = Eq. 20)",
+                );
+            }
+        }
+        (_, Some(_)) => c.push(
+            "design.helmholtz",
+            "only study = \"helmholtz_orifice\" takes a [design.helmholtz] table",
+        ),
+        _ => {}
+    }
+    match (s.study, &s.pareto) {
+        (DesignStudy::Pareto, None) => c.push(
+            "design.pareto",
+            "study = \"pareto\" needs a [design.pareto] table",
+        ),
+        (DesignStudy::Pareto, Some(p)) => {
+            c.range(
+                "design.pareto.response_time_burst_periods",
+                &p.response_time_burst_periods,
+                1e-6,
+                1e6,
+            );
+            c.range(
+                "design.pareto.min_damping_ratio",
+                &p.min_damping_ratio,
+                1e-6,
+                1e6,
+            );
+        }
+        (_, Some(_)) => c.push(
+            "design.pareto",
+            "only study = \"pareto\" takes a [design.pareto] table",
+        ),
+        _ => {}
+    }
+    if let Some(v) = &s.verification {
+        c.positive(
+            "design.verification.duration_response_times",
+            Some(v.duration_response_times),
+        );
+        if let Some(n) = v.steps_per_time_scale
+            && !(10..=1_000_000).contains(&n)
+        {
+            c.push(
+                "design.verification.steps_per_time_scale",
+                format!("is {n}; must be an integer in [10, 1000000]"),
+            );
+        }
+        c.non_negative(
+            "design.verification.inflow_tolerance",
+            Some(v.inflow_tolerance),
+        );
+    }
+    if let Some(bf) = &s.brute_force {
+        if !(2..=200).contains(&bf.points_per_axis) {
+            c.push(
+                "design.brute_force.points_per_axis",
+                format!("is {}; must be an integer in [2, 200]", bf.points_per_axis),
+            );
+        }
+        if !(1..=1000).contains(&bf.levels) {
+            c.push(
+                "design.brute_force.levels",
+                format!("is {}; must be an integer in [1, 1000]", bf.levels),
+            );
+        }
+        if !(bf.shrink > 0.0 && bf.shrink < 1.0) {
+            c.push(
+                "design.brute_force.shrink",
+                format!("is {}; must be in (0, 1)", bf.shrink),
+            );
+        }
+        let missing: Vec<&str> = [
+            ("orifice_radius_um", b.orifice_radius_um),
+            ("orifice_length_um", b.orifice_length_um),
+            ("cavity_height_um", b.cavity_height_um),
+            ("diaphragm_radius_um", b.diaphragm_radius_um),
+            ("diaphragm_thickness_um", b.diaphragm_thickness_um),
+        ]
+        .iter()
+        .filter(|(_, v)| v.is_none())
+        .map(|(n, _)| *n)
+        .collect();
+        if !missing.is_empty() {
+            c.push(
+                "design.bounds",
+                format!(
+                    "the brute-force grid needs bounds on every size; missing: {}",
+                    missing.join(", ")
+                ),
+            );
+        }
     }
 }
 

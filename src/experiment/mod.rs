@@ -148,6 +148,7 @@ pub fn run(experiment: &Experiment, progress: &dyn Progress) -> Result<StudyOutp
         StudyKind::PztSizing => studies::pzt_sizing::run(&ctx)?,
         StudyKind::FrequencyResponse => studies::frequency_response::run(&ctx)?,
         StudyKind::Demands => studies::demands::run(&ctx)?,
+        StudyKind::Design => studies::design::run(&ctx)?,
     };
     let f = &experiment.file;
     for q in &mut out.quantities {

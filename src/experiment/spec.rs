@@ -53,6 +53,8 @@ pub struct ExperimentFile {
     pub frequency_response: Option<FrequencyResponseSpec>,
     /// Parameters of a `demands` study.
     pub demands: Option<DemandsSpec>,
+    /// Parameters of a `design` study (the GP design optimiser).
+    pub design: Option<DesignSpec>,
 }
 
 /// The kinds of study.
@@ -77,6 +79,8 @@ pub enum StudyKind {
     FrequencyResponse,
     /// Flight-scale demands of targeted turbulence control.
     Demands,
+    /// Design optimisation by geometric programming (Clarabel).
+    Design,
 }
 
 impl StudyKind {
@@ -91,11 +95,12 @@ impl StudyKind {
             StudyKind::PztSizing => "pzt_sizing",
             StudyKind::FrequencyResponse => "frequency_response",
             StudyKind::Demands => "demands",
+            StudyKind::Design => "design",
         }
     }
 
     /// Every kind.
-    pub const ALL: [StudyKind; 8] = [
+    pub const ALL: [StudyKind; 9] = [
         StudyKind::Resonance,
         StudyKind::Crossing,
         StudyKind::StepResponse,
@@ -104,6 +109,7 @@ impl StudyKind {
         StudyKind::PztSizing,
         StudyKind::FrequencyResponse,
         StudyKind::Demands,
+        StudyKind::Design,
     ];
 }
 
@@ -484,4 +490,178 @@ pub struct DemandsSpec {
     pub friction_velocity: f64,
     /// Kinematic viscosity, mm²/s.
     pub kinematic_viscosity_mm2_per_s: f64,
+}
+
+/// Which design study a `[design]` table runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DesignStudy {
+    /// The Helmholtz-limited orifice of fixed geometries vs Eqs. 20, 27 and 33.
+    HelmholtzOrifice,
+    /// The full actuator problem, its simulated check and brute-force check.
+    Actuator,
+    /// Pareto fronts: optimal velocity vs the response-time bound and vs ζ_min.
+    Pareto,
+}
+
+/// `[design]`: a design optimisation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignSpec {
+    /// Which study.
+    pub study: DesignStudy,
+    /// Puff time in the response-time requirement: `quasi_steady` (the monomial
+    /// 8νlV/(πR_o⁴kT), one GP) or `slow_root` (exact slow root of Eq. 17, sequential GP).
+    #[serde(default = "default_puff_time")]
+    pub puff_time: crate::design::PuffTimeModel,
+    /// Let the cavity pressure push back on the diaphragm in the pressure jump.
+    #[serde(default = "default_true")]
+    pub back_pressure: bool,
+    /// Cap the velocity estimate by the inviscid Eq. 24 (the paper's heuristic min).
+    #[serde(default = "default_true")]
+    pub inviscid_cap: bool,
+    /// Flight conditions the wall-unit requirements refer to.
+    pub flight: Option<DesignFlightSpec>,
+    /// The requirements.
+    #[serde(default)]
+    pub requirements: DesignRequirementsSpec,
+    /// Fabrication bounds.
+    #[serde(default)]
+    pub bounds: DesignBoundsSpec,
+    /// `helmholtz_orifice` study: the geometries.
+    pub helmholtz: Option<DesignHelmholtzSpec>,
+    /// `pareto` study: the sweeps.
+    pub pareto: Option<DesignParetoSpec>,
+    /// `actuator` study: simulate the optimum with the coupled model.
+    pub verification: Option<DesignVerificationSpec>,
+    /// `actuator` study: brute-force check on a zooming log-grid.
+    pub brute_force: Option<DesignBruteForceSpec>,
+    /// Most GPs of the slow-root refinement.
+    #[serde(default = "default_refinements")]
+    pub max_refinements: usize,
+    /// Change of ln(velocity) between two refinements that ends it.
+    #[serde(default = "default_refinement_tolerance")]
+    pub refinement_tolerance: f64,
+}
+
+fn default_puff_time() -> crate::design::PuffTimeModel {
+    crate::design::PuffTimeModel::QuasiSteady
+}
+
+fn default_true() -> bool {
+    true
+}
+
+fn default_refinements() -> usize {
+    50
+}
+
+fn default_refinement_tolerance() -> f64 {
+    1e-9
+}
+
+/// `[design.flight]`: flight conditions (the paper's: 300 m/s, 10 m/s, 15 mm²/s).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignFlightSpec {
+    /// Freestream velocity U∞, m/s.
+    pub freestream_velocity: f64,
+    /// Friction velocity v*, m/s.
+    pub friction_velocity: f64,
+    /// Kinematic viscosity ν, mm²/s (also used for the gas in the actuator).
+    pub kinematic_viscosity_mm2_per_s: f64,
+}
+
+/// `[design.requirements]`: every requirement is optional; a missing one is not imposed.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignRequirementsSpec {
+    /// ζ ≥ this (1: the Helmholtz condition, Eq. 20).
+    pub min_damping_ratio: Option<f64>,
+    /// Orifice diameter ≤ this many wall units ν/v* (paper: 40).
+    pub max_orifice_diameter_wall_units: Option<f64>,
+    /// Diaphragm diameter ≤ this many wall units (the array pitch; streak spacing 100).
+    pub max_diaphragm_diameter_wall_units: Option<f64>,
+    /// Kn = λ/(2R_o) ≤ this (continuum: 0.01).
+    pub max_knudsen: Option<f64>,
+    /// Orifice-to-cap area ratio (R_o/R_d)² ≤ this.
+    pub max_area_ratio: Option<f64>,
+    /// l ≥ this × R_o (fully developed flow).
+    pub min_length_to_radius: Option<f64>,
+    /// Puff time + diaphragm response time ≤ this many burst periods.
+    pub max_response_time_burst_periods: Option<f64>,
+    /// k_d of the diaphragm response time τ_d = k_d/ω₁ (radians of mode 1).
+    pub diaphragm_response_radians: Option<f64>,
+    /// Mode-1 frequency ≥ this many burst frequencies.
+    pub min_mode1_frequency_burst_multiples: Option<f64>,
+    /// Free centre deflection ≤ this × t_d (small-deflection plate theory).
+    pub max_deflection_to_thickness: Option<f64>,
+    /// Free mean deflection ≤ this × H (Eq. 29 is first order in w̄/H).
+    pub max_compression: Option<f64>,
+    /// Drive step E·t_p ≤ this, V.
+    pub max_drive_voltage_v: Option<f64>,
+}
+
+/// `[design.bounds]`: fabrication bounds `[min, max]`, µm.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignBoundsSpec {
+    /// Orifice radius R_o, µm.
+    pub orifice_radius_um: Option<[f64; 2]>,
+    /// Orifice length l, µm.
+    pub orifice_length_um: Option<[f64; 2]>,
+    /// Cavity height H, µm.
+    pub cavity_height_um: Option<[f64; 2]>,
+    /// Diaphragm radius R_d, µm.
+    pub diaphragm_radius_um: Option<[f64; 2]>,
+    /// Diaphragm thickness t_d, µm.
+    pub diaphragm_thickness_um: Option<[f64; 2]>,
+}
+
+/// `[design.helmholtz]`: fixed geometries whose orifice is chosen.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignHelmholtzSpec {
+    /// Scales g of the pressure-jump device, µm (Fig. 7's list).
+    pub g_um: Vec<f64>,
+    /// Also the Crook et al. device.
+    #[serde(default)]
+    pub crook: bool,
+    /// The numerical correction factor c of the velocity-optimal radius (Eq. 33).
+    pub correction_factor: f64,
+}
+
+/// `[design.pareto]`: the two sweeps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignParetoSpec {
+    /// Response-time bounds, burst periods.
+    pub response_time_burst_periods: RangeSpec,
+    /// Minimum damping ratios ζ_min.
+    pub min_damping_ratio: RangeSpec,
+}
+
+/// `[design.verification]`: the coupled simulation of the optimum.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignVerificationSpec {
+    /// Simulated time, multiples of the model's response time.
+    pub duration_response_times: f64,
+    /// Time steps per shortest time scale (default: grid.steps_per_period).
+    pub steps_per_time_scale: Option<usize>,
+    /// Inflow after the peak tolerated, as a fraction of the peak (numerical noise).
+    #[serde(default)]
+    pub inflow_tolerance: f64,
+}
+
+/// `[design.brute_force]`: the grid search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignBruteForceSpec {
+    /// Log-spaced points per free variable and level.
+    pub points_per_axis: usize,
+    /// Zoom levels.
+    pub levels: usize,
+    /// Box width ratio between two levels.
+    pub shrink: f64,
 }

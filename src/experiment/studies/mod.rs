@@ -3,6 +3,7 @@
 pub mod common;
 pub mod crossing;
 pub mod demands;
+pub mod design;
 pub mod frequency_response;
 pub mod helmholtz_threshold;
 pub mod optimum_scaling;

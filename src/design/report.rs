@@ -1,0 +1,234 @@
+//! Tables of an optimum: the design, its performance, and every constraint with its
+//! ratio to the bound, whether it is active and its dual as a sensitivity.
+//!
+//! A dual z of constraint g ≤ bound means: relaxing the bound by 1 % raises the optimal
+//! velocity by z % (to first order; see `gp`). Lower bounds relax downwards.
+
+use crate::design::problem::{ConstraintKind, DesignSolution};
+use crate::experiment::studies::common::sig;
+use std::fmt::Write;
+
+/// Rows (quantity, value, unit) describing the optimal design.
+pub fn design_rows(sol: &DesignSolution) -> Vec<(String, String, &'static str)> {
+    let d = &sol.design;
+    let p = &sol.performance;
+    let u = |x: f64| sig(x * 1e6, 4);
+    let mut rows = vec![
+        ("orifice radius R_o".to_string(), u(d.orifice_radius), "um"),
+        ("orifice length l".into(), u(d.orifice_length), "um"),
+        ("cavity height H".into(), u(d.cavity_height), "um"),
+        ("diaphragm radius R_d".into(), u(d.diaphragm_radius), "um"),
+        (
+            "diaphragm thickness t_d".into(),
+            u(d.diaphragm_thickness),
+            "um",
+        ),
+        ("PZT radius R_p".into(), u(p.piezo_radius), "um"),
+        ("PZT thickness t_p".into(), u(p.piezo_thickness), "um"),
+        ("drive step E t_p".into(), sig(p.drive_voltage, 4), "V"),
+        (
+            "velocity estimate U (GP)".into(),
+            sig(sol.gp_velocity, 4),
+            "m/s",
+        ),
+        (
+            "viscous estimate (Eq. 26)".into(),
+            sig(p.viscous_velocity, 4),
+            "m/s",
+        ),
+        (
+            "inviscid estimate (Eq. 24)".into(),
+            sig(p.inviscid_velocity, 4),
+            "m/s",
+        ),
+        (
+            "pressure jump (Eq. 29)".into(),
+            sig(p.pressure_jump, 4),
+            "Pa",
+        ),
+        (
+            "free mean deflection".into(),
+            sig(p.free_mean_deflection * 1e9, 4),
+            "nm",
+        ),
+        (
+            "free centre deflection".into(),
+            sig(p.free_centre_deflection * 1e9, 4),
+            "nm",
+        ),
+        (
+            "back-pressure ratio kappa".into(),
+            sig(p.back_pressure_ratio, 4),
+            "-",
+        ),
+        (
+            "damping ratio zeta (Eq. 19)".into(),
+            sig(p.damping_ratio, 4),
+            "-",
+        ),
+        (
+            "Eq. 20 threshold radius".into(),
+            u(p.helmholtz_radius),
+            "um",
+        ),
+        (
+            "Eq. 27 velocity-optimal radius".into(),
+            u(p.velocity_optimal_radius),
+            "um",
+        ),
+        (
+            "puff time, quasi-steady 8 nu l V/(pi R_o^4 kT)".into(),
+            sig(p.puff_time_quasi_steady * 1e6, 4),
+            "us",
+        ),
+        (
+            if p.oscillating {
+                "decay time 1/lambda (oscillating, zeta < 1)".into()
+            } else {
+                "puff time, slow root of Eq. 17".into()
+            },
+            sig(p.puff_time_slow_root * 1e6, 4),
+            "us",
+        ),
+        (
+            "diaphragm response time k_d/omega_1".into(),
+            sig(p.diaphragm_response_time * 1e6, 4),
+            "us",
+        ),
+        (
+            "response time (model)".into(),
+            sig(p.response_time * 1e6, 4),
+            "us",
+        ),
+        (
+            "mode-1 frequency".into(),
+            sig(p.mode1_frequency_hz * 1e-3, 4),
+            "kHz",
+        ),
+        ("Knudsen number".into(), sig(p.knudsen, 3), "-"),
+        ("orifice/cap area ratio".into(), sig(p.area_ratio, 3), "-"),
+        ("l/R_o".into(), sig(p.length_to_radius, 3), "-"),
+    ];
+    rows.push((
+        "GP solves / interior-point iterations".into(),
+        format!("{} / {}", sol.gp_solves, sol.solver_iterations),
+        "",
+    ));
+    rows
+}
+
+/// The design as a Markdown table.
+pub fn design_markdown(sol: &DesignSolution) -> String {
+    let mut s = String::from("| quantity | value | unit |\n|---|---|---|\n");
+    for (q, v, u) in design_rows(sol) {
+        let _ = writeln!(s, "| {q} | {v} | {u} |");
+    }
+    s
+}
+
+fn kind_name(k: ConstraintKind) -> &'static str {
+    match k {
+        ConstraintKind::Requirement => "requirement",
+        ConstraintKind::Bound => "bound",
+        ConstraintKind::Model => "model",
+    }
+}
+
+/// Requirements and bounds with ratio, activity and sensitivity, as Markdown (model
+/// constraints left out; they are equalities at the optimum by construction).
+pub fn constraints_markdown(sol: &DesignSolution) -> String {
+    let mut s = String::from(
+        "| constraint | kind | value / bound | active | sensitivity: % velocity per % relaxation |\n|---|---|---|---|---|\n",
+    );
+    for c in sol
+        .constraints
+        .iter()
+        .filter(|c| c.kind != ConstraintKind::Model)
+    {
+        let _ = writeln!(
+            s,
+            "| {} (`{}`) | {} | {} | {} | {} |",
+            c.label,
+            c.name,
+            kind_name(c.kind),
+            sig(c.ratio, 4),
+            if c.active { "**active**" } else { "" },
+            if c.active {
+                sig(c.sensitivity, 3)
+            } else {
+                "0".into()
+            }
+        );
+    }
+    s
+}
+
+/// One sentence per active constraint: "relaxing X by 1 % buys y % velocity".
+pub fn sensitivity_sentences(sol: &DesignSolution) -> Vec<String> {
+    sol.active()
+        .map(|c| {
+            format!(
+                "relaxing `{}` ({}) by 1 % buys {} % velocity",
+                c.name,
+                c.label,
+                sig(c.sensitivity, 3)
+            )
+        })
+        .collect()
+}
+
+/// Plain-text summary for a terminal.
+pub fn summary_text(sol: &DesignSolution) -> String {
+    let mut s = String::from("Optimal design\n");
+    let rows = design_rows(sol);
+    let w = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
+    for (q, v, u) in &rows {
+        let _ = writeln!(s, "  {q:<w$}  {v} {u}");
+    }
+    s.push_str("\nActive constraints and sensitivities (% velocity per % relaxation)\n");
+    for c in sol.active() {
+        let _ = writeln!(
+            s,
+            "  {:<26} {:>8}  {}",
+            c.name,
+            sig(c.sensitivity, 3),
+            c.label
+        );
+    }
+    s.push_str("\nInactive constraints (value / bound)\n");
+    for c in sol
+        .constraints
+        .iter()
+        .filter(|c| !c.active && c.kind != ConstraintKind::Model)
+    {
+        let _ = writeln!(s, "  {:<26} {:>8}  {}", c.name, sig(c.ratio, 3), c.label);
+    }
+    s
+}
+
+/// CSV of every constraint: name, kind, label, ratio, active, sensitivity.
+pub fn constraints_csv(sol: &DesignSolution) -> String {
+    let mut s = String::from("name,kind,label,ratio,active,sensitivity\n");
+    for c in &sol.constraints {
+        let _ = writeln!(
+            s,
+            "{},{},\"{}\",{:e},{},{:e}",
+            c.name,
+            kind_name(c.kind),
+            c.label.replace('"', "'"),
+            c.ratio,
+            c.active,
+            c.sensitivity
+        );
+    }
+    s
+}
+
+/// CSV of the design rows: quantity, value, unit.
+pub fn design_csv(sol: &DesignSolution) -> String {
+    let mut s = String::from("quantity,value,unit\n");
+    for (q, v, u) in design_rows(sol) {
+        let _ = writeln!(s, "\"{q}\",{v},{u}");
+    }
+    s
+}
