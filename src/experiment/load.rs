@@ -3,26 +3,20 @@
 //!
 //! Every problem in a file is collected and reported together, each with the file,
 //! the line and column, the field, the value and what it must be, so a user editing a
-//! copy of a study can fix it in one pass.
+//! copy of a study can fix it in one pass. Syntax and structure (unknown keys, types,
+//! enum values, missing keys) are [`diagnostics`](super::diagnostics)' passes; the
+//! semantic checks — ranges, relations between fields — live here, one block per
+//! study kind in [`check_kind`].
 
 use crate::error::ModelError;
+use crate::experiment::diagnostics::{Report, locate, parse_structure};
+pub use crate::experiment::diagnostics::{Excerpt, Problem};
 use crate::experiment::spec::*;
 use crate::model::device::{DRIVE_FIELD, Device};
 use crate::model::drive::Waveform;
-use std::fmt;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
-
-/// One thing wrong with an experiment file.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Problem {
-    /// Dotted field path, e.g. `crossing.range_mm.points`.
-    pub field: String,
-    /// What is wrong and what is allowed.
-    pub message: String,
-    /// 1-based line and column, when known.
-    pub location: Option<(usize, usize)>,
-}
+use toml::de::DeTable;
 
 /// Errors of loading an experiment.
 #[derive(Debug, Error)]
@@ -36,49 +30,13 @@ pub enum ExperimentError {
         source: std::io::Error,
     },
     /// The file has problems.
-    #[error("{}", Problems { path, problems })]
+    #[error("{}", Report { path, problems })]
     Invalid {
         /// The file.
         path: PathBuf,
         /// Everything wrong with it.
         problems: Vec<Problem>,
     },
-}
-
-struct Problems<'a> {
-    path: &'a Path,
-    problems: &'a [Problem],
-}
-
-impl fmt::Display for Problems<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let n = self.problems.len();
-        write!(
-            f,
-            "{} has {n} problem{}:",
-            self.path.display(),
-            if n == 1 { "" } else { "s" }
-        )?;
-        for p in self.problems {
-            match p.location {
-                Some((line, col)) => write!(
-                    f,
-                    "\n  {}:{line}:{col}: `{}`: {}",
-                    self.path.display(),
-                    p.field,
-                    p.message
-                )?,
-                None => write!(
-                    f,
-                    "\n  {}: `{}`: {}",
-                    self.path.display(),
-                    p.field,
-                    p.message
-                )?,
-            }
-        }
-        Ok(())
-    }
 }
 
 /// A loaded, checked experiment.
@@ -90,74 +48,33 @@ pub struct Experiment {
     pub file: ExperimentFile,
 }
 
-/// Line and column (1-based) of a byte offset.
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let col = before
-        .rfind('\n')
-        .map_or(before.len(), |i| before.len() - i - 1)
-        + 1;
-    (line, col)
-}
+/// Largest plate grid a file may ask for: the studies' modal analysis is a dense
+/// symmetric eigen-solve, O(N³) in time and 8N² bytes, which at 2000 nodes is already
+/// seconds and 32 MB (the paper uses 20-80 nodes).
+pub const MAX_DIAPHRAGM_NODES: usize = 2000;
 
-/// Best-effort location of a dotted field in the source: the line of `key =` inside
-/// its table (or the table header).
-fn locate(text: &str, field: &str) -> Option<(usize, usize)> {
-    let mut parts: Vec<&str> = field.split('.').collect();
-    let key = parts.pop()?;
-    // Array-of-table entries ("reference[2]") and nested tables map onto headers.
-    let table = parts.join(".");
-    let table = table.split('[').next().unwrap_or("");
-    let mut in_table = table.is_empty();
-    let mut offset = 0;
-    let mut header_hit = None;
-    for line in text.split_inclusive('\n') {
-        let trimmed = line.trim_start();
-        if trimmed.starts_with('[') {
-            let name = trimmed
-                .trim_start_matches('[')
-                .split(']')
-                .next()
-                .unwrap_or("")
-                .trim();
-            in_table =
-                !table.is_empty() && (name == table || name.starts_with(&format!("{table}.")));
-            if table.is_empty() {
-                in_table = false;
-            }
-            if in_table && header_hit.is_none() {
-                header_hit = Some(offset);
-            }
-            if name == field {
-                return Some(line_col(text, offset));
-            }
-        } else if in_table || (table.is_empty() && header_hit.is_none()) {
-            let k = trimmed.split('=').next().unwrap_or("").trim();
-            if k == key && trimmed.contains('=') {
-                return Some(line_col(text, offset + (line.len() - trimmed.len())));
-            }
-        }
-        offset += line.len();
-    }
-    header_hit.map(|o| line_col(text, o))
-}
+/// Largest orifice grid: every coupled step solves it a few times in O(N); 10 000
+/// nodes is 500 times the paper's ~20 and keeps a study within minutes.
+pub const MAX_ORIFICE_NODES: usize = 10_000;
 
-/// Collects problems while checking.
+/// Largest |d31| accepted, pm/V: above every known piezoelectric (PMN-PT single
+/// crystals reach ~2000 pm/V), so a larger value is a unit mistake.
+pub const MAX_D31_PM_PER_V: f64 = 5000.0;
+
+/// Collects problems while checking; each is located by its dotted field path in the
+/// parsed document, so the line and column are the key's own.
 struct Checker<'a> {
     text: &'a str,
+    doc: &'a DeTable<'a>,
     problems: Vec<Problem>,
 }
 
 impl Checker<'_> {
     fn push(&mut self, field: impl Into<String>, message: impl Into<String>) {
         let field = field.into();
-        let location = locate(self.text, &field);
-        self.problems.push(Problem {
-            field,
-            message: message.into(),
-            location,
-        });
+        let span = locate(self.doc, &field);
+        self.problems
+            .push(Problem::at(self.text, span, field, message));
     }
 
     fn positive(&mut self, field: &str, v: Option<f64>) {
@@ -173,6 +90,15 @@ impl Checker<'_> {
             && !(v.is_finite() && v >= 0.0)
         {
             self.push(field, format!("is {v}; must be a finite number >= 0"));
+        }
+    }
+
+    /// An optional number in `[min, max]` (finite).
+    fn within(&mut self, field: &str, v: Option<f64>, min: f64, max: f64, why: &str) {
+        if let Some(v) = v
+            && !(v.is_finite() && v >= min && v <= max)
+        {
+            self.push(field, format!("is {v}; must be in [{min}, {max}]{why}"));
         }
     }
 
@@ -217,21 +143,20 @@ pub fn load(path: &Path) -> Result<Experiment, ExperimentError> {
 
 /// Parses and checks experiment text (`path` names it in errors).
 pub fn parse(text: &str, path: &Path) -> Result<Experiment, ExperimentError> {
-    let file: ExperimentFile = toml::from_str(text).map_err(|e| ExperimentError::Invalid {
+    let invalid = |problems| ExperimentError::Invalid {
         path: path.to_path_buf(),
-        problems: vec![Problem {
-            field: "(syntax)".into(),
-            message: e.message().trim().to_string(),
-            location: e.span().map(|s| line_col(text, s.start)),
-        }],
-    })?;
+        problems,
+    };
+    let (file, doc) = parse_structure(text).map_err(invalid)?;
     let mut c = Checker {
         text,
+        doc: doc.get_ref(),
         problems: vec![],
     };
     check(&file, &mut c);
+    check_geometry(&file, &mut c);
     if c.problems.is_empty() {
-        // Building the device catches what needs the model (e.g. R_p > R_d).
+        // Building the device catches what only the model knows.
         if let Err(e) = build_device(&file.device, file.grid.diaphragm_nodes) {
             push_model_error(&mut c, &e);
         }
@@ -242,33 +167,33 @@ pub fn parse(text: &str, path: &Path) -> Result<Experiment, ExperimentError> {
             file,
         })
     } else {
-        Err(ExperimentError::Invalid {
-            path: path.to_path_buf(),
-            problems: c.problems,
-        })
+        let mut problems = c.problems;
+        problems.sort_by_key(|p| p.location.unwrap_or((usize::MAX, 0)));
+        Err(invalid(problems))
     }
 }
 
-/// Maps a model parameter name to the experiment-file field it comes from.
-fn field_of(name: &str) -> String {
-    let f = match name {
-        "orifice_radius" => "device.orifice_radius_mm",
-        "orifice_length" => "device.orifice_length_mm",
-        "cavity_height" => "device.cavity_height_mm",
-        "diaphragm_radius" => "device.diaphragm_radius_mm",
-        "diaphragm_thickness" => "device.diaphragm_thickness_um",
-        "piezo_radius" => "device.piezo_radius_mm",
-        "piezo_thickness" => "device.piezo_thickness_um",
-        "structural_damping" => "device.structural_damping",
-        "d31" => "device.d31_pm_per_v",
-        "g" => "device.g_um",
-        "damping_factor" => "device.damping_factor",
-        "diaphragm_nodes" => "grid.diaphragm_nodes",
-        "orifice_nodes" | "n_points" => "grid.orifice_nodes",
-        "time_step" | "dt" => "grid.dt_us",
-        other => return format!("device.{other}"),
+/// Maps a model parameter name to the experiment-file field it comes from, and the
+/// factor from SI to that field's unit.
+fn field_of(name: &str) -> (String, f64) {
+    let (f, scale) = match name {
+        "orifice_radius" => ("device.orifice_radius_mm", 1e3),
+        "orifice_length" => ("device.orifice_length_mm", 1e3),
+        "cavity_height" => ("device.cavity_height_mm", 1e3),
+        "diaphragm_radius" => ("device.diaphragm_radius_mm", 1e3),
+        "diaphragm_thickness" => ("device.diaphragm_thickness_um", 1e6),
+        "piezo_radius" => ("device.piezo_radius_mm", 1e3),
+        "piezo_thickness" => ("device.piezo_thickness_um", 1e6),
+        "structural_damping" => ("device.structural_damping", 1.0),
+        "d31" => ("device.d31_pm_per_v", 1e12),
+        "g" => ("device.g_um", 1e6),
+        "damping_factor" => ("device.damping_factor", 1.0),
+        "diaphragm_nodes" => ("grid.diaphragm_nodes", 1.0),
+        "orifice_nodes" | "n_points" => ("grid.orifice_nodes", 1.0),
+        "time_step" | "dt" => ("grid.dt_us", 1e6),
+        other => return (format!("device.{other}"), 1.0),
     };
-    f.to_string()
+    (f.to_string(), scale)
 }
 
 fn push_model_error(c: &mut Checker<'_>, e: &ModelError) {
@@ -277,11 +202,63 @@ fn push_model_error(c: &mut Checker<'_>, e: &ModelError) {
             name,
             value,
             allowed,
-        } => c.push(
-            field_of(name),
-            format!("gives {name} = {value:e} (SI); must be {allowed}"),
-        ),
+        } => {
+            let (field, scale) = field_of(name);
+            c.push(
+                field,
+                format!(
+                    "gives {name} = {} in the file's unit; must be {allowed} (SI)",
+                    value * scale
+                ),
+            )
+        }
         other => c.push("device", other.to_string()),
+    }
+}
+
+/// Relations between sizes that only the complete device (preset + overrides) has:
+/// R_p ≤ R_d, R_o < R_d. Messages name the overridden field and use the file's units.
+fn check_geometry(f: &ExperimentFile, c: &mut Checker<'_>) {
+    let d = &f.device;
+    let Ok(dev) = preset_with_overrides(d) else {
+        return;
+    };
+    let mm = |x: f64| x * 1e3;
+    let r_d = mm(dev.diaphragm.radius);
+    // A relation is only worth stating between sizes that are themselves valid.
+    let valid = |c: &Checker<'_>, fields: &[&str]| {
+        !c.problems
+            .iter()
+            .any(|p| fields.iter().any(|f| p.field == format!("device.{f}")))
+    };
+    let sizes_ok = |c: &Checker<'_>, f: &str| valid(c, &[f, "diaphragm_radius_mm", "g_um"]);
+    if sizes_ok(c, "piezo_radius_mm") && dev.piezo.radius > dev.diaphragm.radius {
+        let field = if d.piezo_radius_mm.is_some() {
+            "device.piezo_radius_mm"
+        } else {
+            "device.diaphragm_radius_mm"
+        };
+        c.push(
+            field,
+            format!(
+                "gives R_p = {} mm > R_d = {r_d} mm; the PZT disk must fit on the diaphragm (R_p <= R_d)",
+                mm(dev.piezo.radius)
+            ),
+        );
+    }
+    if sizes_ok(c, "orifice_radius_mm") && dev.orifice.radius >= dev.diaphragm.radius {
+        let field = if d.orifice_radius_mm.is_some() {
+            "device.orifice_radius_mm"
+        } else {
+            "device.diaphragm_radius_mm"
+        };
+        c.push(
+            field,
+            format!(
+                "gives R_o = {} mm >= R_d = {r_d} mm; the orifice must fit in the cavity cap (R_o < R_d)",
+                mm(dev.orifice.radius)
+            ),
+        );
     }
 }
 
@@ -300,50 +277,23 @@ fn check(f: &ExperimentFile, c: &mut Checker<'_>) {
             ),
         );
     }
-    let present = [
-        (StudyKind::Resonance, f.resonance.is_some()),
-        (StudyKind::Crossing, f.crossing.is_some()),
-        (StudyKind::StepResponse, f.step_response.is_some()),
-        (
-            StudyKind::HelmholtzThreshold,
-            f.helmholtz_threshold.is_some(),
-        ),
-        (StudyKind::OptimumScaling, f.optimum_scaling.is_some()),
-        (StudyKind::PztSizing, f.pzt_sizing.is_some()),
-        (StudyKind::FrequencyResponse, f.frequency_response.is_some()),
-        (StudyKind::Demands, f.demands.is_some()),
-    ];
-    for (kind, has) in present {
-        if kind == f.kind && !has {
-            c.push(
-                kind.name(),
-                format!("kind = \"{}\" needs a [{}] table", kind.name(), kind.name()),
-            );
-        }
-        if kind != f.kind && has {
-            c.push(
-                kind.name(),
-                format!(
-                    "a [{}] table does not belong to kind = \"{}\"",
-                    kind.name(),
-                    f.kind.name()
-                ),
-            );
-        }
-    }
     let d = &f.device;
     match d.preset {
         Preset::PressureJump if d.g_um.is_none() => c.push(
             "device.g_um",
             "the pressure_jump preset needs its scale g_um",
         ),
-        Preset::Crook if d.g_um.is_some() => {
-            c.push("device.g_um", "only the pressure_jump preset has a scale g")
+        Preset::Crook => {
+            if d.g_um.is_some() {
+                c.push("device.g_um", "only the pressure_jump preset has a scale g");
+            }
+            if d.damping_factor.is_some() {
+                c.push(
+                    "device.damping_factor",
+                    "only the pressure_jump preset sets its damping from mode 1; use structural_damping",
+                );
+            }
         }
-        Preset::Crook if d.damping_factor.is_some() => c.push(
-            "device.damping_factor",
-            "only the pressure_jump preset sets its damping from mode 1; use structural_damping",
-        ),
         _ => {}
     }
     for (name, v) in [
@@ -360,7 +310,13 @@ fn check(f: &ExperimentFile, c: &mut Checker<'_>) {
     c.non_negative("device.piezo_radius_mm", d.piezo_radius_mm);
     c.non_negative("device.structural_damping", d.structural_damping);
     c.non_negative("device.damping_factor", d.damping_factor);
-    c.non_negative("device.d31_pm_per_v", d.d31_pm_per_v);
+    c.within(
+        "device.d31_pm_per_v",
+        d.d31_pm_per_v,
+        0.0,
+        MAX_D31_PM_PER_V,
+        " pm/V (|d31| of PZT ceramics is ~100-300, of relaxor single crystals up to ~2000)",
+    );
     let dr = &f.drive;
     if dr.field_v_per_um.is_some() && dr.amplitude_v.is_some() {
         c.push(
@@ -385,12 +341,16 @@ fn check(f: &ExperimentFile, c: &mut Checker<'_>) {
         c.positive("drive.frequency", Some(hz));
     }
     let g = &f.grid;
-    for (name, n) in [
-        ("grid.diaphragm_nodes", g.diaphragm_nodes),
-        ("grid.orifice_nodes", g.orifice_nodes),
+    for (name, n, max) in [
+        (
+            "grid.diaphragm_nodes",
+            g.diaphragm_nodes,
+            MAX_DIAPHRAGM_NODES,
+        ),
+        ("grid.orifice_nodes", g.orifice_nodes, MAX_ORIFICE_NODES),
     ] {
-        if !(4..=100_000).contains(&n) {
-            c.push(name, format!("is {n}; must be an integer in [4, 100000]"));
+        if !(4..=max).contains(&n) {
+            c.push(name, format!("is {n}; must be an integer in [4, {max}]"));
         }
     }
     c.positive("grid.dt_us", g.dt_us);
@@ -570,6 +530,23 @@ fn check_kind(f: &ExperimentFile, c: &mut Checker<'_>) {
 /// `damping_factor` (default 1) × the critical damping of plate mode 1 on a grid of
 /// `diaphragm_nodes`, computed after the overrides.
 pub fn build_device(d: &DeviceSpec, diaphragm_nodes: usize) -> Result<Device, ModelError> {
+    let mut device = preset_with_overrides(d)?;
+    device.validate()?;
+    match (d.preset, d.structural_damping) {
+        (_, Some(v)) => device.diaphragm.damping = v,
+        (Preset::PressureJump, None) => {
+            let factor = d.damping_factor.unwrap_or(1.0);
+            device.diaphragm.damping = factor * device.critical_damping(diaphragm_nodes)?;
+        }
+        (Preset::Crook, None) => {}
+    }
+    device.validate()?;
+    Ok(device)
+}
+
+/// The preset with the table's size overrides applied, not yet validated and with the
+/// preset's damping (the semantic checks compare its sizes before any model runs).
+fn preset_with_overrides(d: &DeviceSpec) -> Result<Device, ModelError> {
     let mut device = match d.preset {
         Preset::Crook => Device::crook(),
         Preset::PressureJump => {
@@ -605,16 +582,6 @@ pub fn build_device(d: &DeviceSpec, diaphragm_nodes: usize) -> Result<Device, Mo
     if let Some(v) = d.d31_pm_per_v {
         device.piezo.d31 = v * 1e-12;
     }
-    device.validate()?;
-    match (d.preset, d.structural_damping) {
-        (_, Some(v)) => device.diaphragm.damping = v,
-        (Preset::PressureJump, None) => {
-            let factor = d.damping_factor.unwrap_or(1.0);
-            device.diaphragm.damping = factor * device.critical_damping(diaphragm_nodes)?;
-        }
-        (Preset::Crook, None) => {}
-    }
-    device.validate()?;
     Ok(device)
 }
 

@@ -5,7 +5,9 @@
 //! and a Markdown section for the report — and never touches files: the `reproduce`
 //! binary, the viewer and the snapshot tests decide where results go.
 
+pub mod diagnostics;
 pub mod load;
+pub mod schema;
 pub mod spec;
 pub mod studies;
 

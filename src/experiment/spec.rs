@@ -158,8 +158,9 @@ pub enum WaveformKind {
     Step,
 }
 
-/// Which "resonance" a sine drive runs at, or a frequency in Hz.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// Which "resonance" a sine drive runs at, or a frequency in Hz. Written as a number
+/// or a name; deserialized by hand so a misspelt name gets the list of names.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum FrequencySpec {
     /// A frequency, Hz.
@@ -176,6 +177,44 @@ pub enum NamedFrequency {
     Eigenfrequency,
     /// The deflection-response peak of the damped plate in vacuum, ≈ f_n√(1−2ζ²).
     DeflectionPeak,
+}
+
+impl<'de> Deserialize<'de> for FrequencySpec {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct FrequencyVisitor;
+        impl serde::de::Visitor<'_> for FrequencyVisitor {
+            type Value = FrequencySpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(
+                    "a frequency in Hz or one of \"eigenfrequency\", \"deflection_peak\"",
+                )
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<FrequencySpec, E> {
+                Ok(FrequencySpec::Hz(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<FrequencySpec, E> {
+                Ok(FrequencySpec::Hz(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<FrequencySpec, E> {
+                Ok(FrequencySpec::Hz(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<FrequencySpec, E> {
+                const NAMES: [(&str, NamedFrequency); 2] = [
+                    ("eigenfrequency", NamedFrequency::Eigenfrequency),
+                    ("deflection_peak", NamedFrequency::DeflectionPeak),
+                ];
+                if let Some((_, named)) = NAMES.iter().find(|(n, _)| *n == v) {
+                    return Ok(FrequencySpec::Named(*named));
+                }
+                let hint = super::schema::nearest(v, NAMES.iter().map(|(n, _)| *n))
+                    .map_or(String::new(), |n| format!("; did you mean \"{n}\"?"));
+                Err(E::custom(format!(
+                    "is \"{v}\"; must be a frequency in Hz or one of \"eigenfrequency\", \"deflection_peak\"{hint}"
+                )))
+            }
+        }
+        deserializer.deserialize_any(FrequencyVisitor)
+    }
 }
 
 /// Drive settings.
