@@ -20,7 +20,7 @@ pub enum ModelError {
         allowed: String,
     },
     /// A simulation reached a non-finite or non-physical state.
-    #[error("simulation diverged at t = {time:e} s: {what}")]
+    #[error("simulation diverged at t = {} s: {what}", short(*time))]
     Diverged {
         /// Simulated time at which the state became invalid, s.
         time: f64,
@@ -30,6 +30,13 @@ pub enum ModelError {
     /// A linear system could not be factored (singular or not positive definite).
     #[error("linear solver failed: {0}")]
     Singular(String),
+}
+
+/// A number to 6 significant digits in exponent form (`1.6e-4`, not
+/// `1.5999999999999999e-4`), for messages.
+pub fn short(x: f64) -> String {
+    let rounded = format!("{x:.5e}").parse::<f64>().unwrap_or(x);
+    format!("{rounded:e}")
 }
 
 /// Shorthand result type of the physics core.

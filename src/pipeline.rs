@@ -8,7 +8,9 @@
 //! always covers every study that has ever succeeded in this directory.
 
 use crate::experiment::{Experiment, StudyOutput};
-use crate::output::{OutputError, ResultsFile, write_atomic, write_figure_csv};
+use crate::output::{
+    OutputError, ResultsFile, remove_stale_temporaries, write_atomic, write_figure_csv,
+};
 use crate::plot::{render_png, render_svg};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -27,6 +29,17 @@ pub fn ensure_dir(dir: &Path) -> Result<(), OutputError> {
         path: dir.to_path_buf(),
         source,
     })
+}
+
+/// Creates `dir` and its sections folder and removes the temporaries a killed run
+/// left there; returns the temporaries removed.
+pub fn prepare_output_dir(dir: &Path) -> Result<Vec<PathBuf>, OutputError> {
+    ensure_dir(dir)?;
+    let sections = dir.join(SECTIONS_DIR);
+    ensure_dir(&sections)?;
+    let mut removed = remove_stale_temporaries(dir);
+    removed.extend(remove_stale_temporaries(&sections));
+    Ok(removed)
 }
 
 /// Writes a study's figures and its report section; returns the files written.
@@ -121,14 +134,41 @@ fn fmt_value(v: f64) -> String {
     }
 }
 
-/// Merges `results` into `out_dir/results.json` and saves it; returns the merged file.
-pub fn merge_results(out_dir: &Path, results: ResultsFile) -> Result<ResultsFile, OutputError> {
+/// What [`merge_results`] did.
+#[derive(Debug)]
+pub struct Merged {
+    /// The merged results, as saved.
+    pub results: ResultsFile,
+    /// Where an unreadable previous `results.json` was moved (it is kept, never
+    /// overwritten: it may hold numbers worth recovering by hand).
+    pub set_aside: Option<PathBuf>,
+}
+
+/// Merges `results` into `out_dir/results.json` and saves it. A previous file that
+/// cannot be read (edited by hand, another schema) is renamed to
+/// `results.json.unreadable-<n>` and the merge starts from empty.
+pub fn merge_results(out_dir: &Path, results: ResultsFile) -> Result<Merged, OutputError> {
     ensure_dir(out_dir)?;
     let path = out_dir.join(RESULTS_FILE);
-    let mut merged = ResultsFile::load_or_default(&path)?;
+    let (mut merged, set_aside) = match ResultsFile::load_or_default(&path) {
+        Ok(r) => (r, None),
+        Err(OutputError::Json { .. } | OutputError::Format { .. }) => {
+            let aside = (0..)
+                .map(|n| out_dir.join(format!("{RESULTS_FILE}.unreadable-{n}")))
+                .find(|p| !p.exists())
+                .unwrap_or_else(|| out_dir.join(format!("{RESULTS_FILE}.unreadable")));
+            std::fs::rename(&path, &aside)
+                .map_err(|e| OutputError::io("cannot set aside", &path, e))?;
+            (ResultsFile::default(), Some(aside))
+        }
+        Err(e) => return Err(e),
+    };
     merged.merge(results);
     merged.save(&path)?;
-    Ok(merged)
+    Ok(Merged {
+        results: merged,
+        set_aside,
+    })
 }
 
 /// Rebuilds `REPORT.md` from the results and the per-study sections in `out_dir`.

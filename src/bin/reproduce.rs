@@ -1,15 +1,18 @@
 //! `cargo run --bin reproduce` — regenerates every figure of the paper from the
 //! experiment definitions in `experiments/`, writes `figures/` and prints the table of
-//! paper vs reproduced numbers. Exits non-zero if a file is invalid or a study fails.
+//! paper vs reproduced numbers. Exits 1 if a file is invalid or a study fails (naming
+//! them; the other studies still run and are written), 130 when interrupted.
 
 use anyhow::{Context as _, Result, bail};
 use clap::Parser;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
-use microjet::experiment::{self, Experiment, Progress, StudyOutput};
+use microjet::experiment::{self, Experiment, Progress, StudyError, StudyOutput};
 use microjet::output::{ResultsFile, StudyRecord};
 use microjet::pipeline;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// Reproduce Lockerby & Carpenter's figures from experiment definitions.
@@ -30,6 +33,10 @@ struct Args {
     list: bool,
 }
 
+/// Set by Ctrl-C / SIGTERM / SIGHUP: studies stop at their next point, finished
+/// outputs are still written, then the run exits with 130.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
 struct Bar(ProgressBar);
 
 impl Progress for Bar {
@@ -39,6 +46,16 @@ impl Progress for Bar {
     fn advance(&self, n: u64) {
         self.0.inc(n);
     }
+    fn cancelled(&self) -> bool {
+        INTERRUPTED.load(Ordering::Relaxed)
+    }
+}
+
+/// How a study ended.
+enum Outcome {
+    Done(StudyOutput),
+    Failed(String),
+    Interrupted,
 }
 
 fn experiment_files(args: &Args) -> Result<Vec<PathBuf>> {
@@ -68,9 +85,27 @@ fn selected(exp: &Experiment, only: &[String]) -> bool {
         })
 }
 
-fn main() -> Result<()> {
+fn main() -> ExitCode {
+    match run() {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<ExitCode> {
     let args = Args::parse();
     let started = Instant::now();
+    // A first signal asks the studies to stop; a second one ends the process at once
+    // (a temporary being written may then remain: the next run removes it).
+    let _ = ctrlc::set_handler(|| {
+        if INTERRUPTED.swap(true, Ordering::Relaxed) {
+            std::process::exit(130);
+        }
+        eprintln!("\ninterrupted: stopping the studies; finished results are still written");
+    });
     let mut load_failures = 0;
     let mut experiments = vec![];
     for path in experiment_files(&args)? {
@@ -93,10 +128,18 @@ fn main() -> Result<()> {
                 e.file.title
             );
         }
-        return Ok(());
+        return Ok(ExitCode::SUCCESS);
     }
     if experiments.is_empty() && load_failures == 0 {
         bail!("no study selected (ids: --only {:?})", args.only);
+    }
+    for stale in pipeline::prepare_output_dir(&args.out)
+        .with_context(|| format!("preparing {}", args.out.display()))?
+    {
+        eprintln!(
+            "note: removed {} left by an interrupted run",
+            stale.display()
+        );
     }
 
     let bars = MultiProgress::new();
@@ -104,7 +147,7 @@ fn main() -> Result<()> {
         ProgressStyle::with_template("{prefix:>16} [{bar:30}] {pos:>4}/{len:4} {elapsed:>4} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> ");
-    let outcomes: Vec<(usize, Result<StudyOutput, String>, f64)> = experiments
+    let outcomes: Vec<(usize, Outcome, f64)> = experiments
         .par_iter()
         .enumerate()
         .map(|(i, exp)| {
@@ -114,24 +157,40 @@ fn main() -> Result<()> {
                     .with_prefix(exp.file.id.clone()),
             );
             let t = Instant::now();
-            let result = experiment::run(exp, &Bar(bar.clone())).map_err(|e| e.to_string());
+            let outcome = if INTERRUPTED.load(Ordering::Relaxed) {
+                Outcome::Interrupted
+            } else {
+                match experiment::run(exp, &Bar(bar.clone())) {
+                    Ok(out) => Outcome::Done(out),
+                    Err(StudyError::Cancelled(_)) => Outcome::Interrupted,
+                    Err(e) => Outcome::Failed(e.to_string()),
+                }
+            };
             let elapsed = t.elapsed().as_secs_f64();
-            bar.finish_with_message(if result.is_ok() { "done" } else { "FAILED" });
-            (i, result, elapsed)
+            bar.finish_with_message(match outcome {
+                Outcome::Done(_) => "done",
+                Outcome::Failed(_) => "FAILED",
+                Outcome::Interrupted => "interrupted",
+            });
+            (i, outcome, elapsed)
         })
         .collect();
 
     let mut results = ResultsFile::new(format!("microjet {} reproduce", env!("CARGO_PKG_VERSION")));
-    let mut failures = vec![];
+    let mut failures: Vec<(String, String)> = vec![];
+    let mut interrupted: Vec<String> = vec![];
     let mut timings = String::from("| study | time (s) |\n|---|---|\n");
     for (i, outcome, elapsed) in outcomes {
         let exp = &experiments[i];
         let f = &exp.file;
         timings.push_str(&format!("| {} | {elapsed:.2} |\n", f.id));
         match outcome {
-            Ok(out) => {
+            Outcome::Done(out) => {
+                for w in &out.warnings {
+                    eprintln!("warning: {}: {w}", f.id);
+                }
                 if let Err(e) = pipeline::write_study(&args.out, exp, &out, elapsed) {
-                    failures.push(format!("{}: {e}", f.id));
+                    failures.push((f.id.clone(), e.to_string()));
                     results.studies.push(StudyRecord::failed(
                         &f.id,
                         &f.title,
@@ -140,24 +199,36 @@ fn main() -> Result<()> {
                     ));
                     continue;
                 }
-                for w in &out.warnings {
-                    eprintln!("warning: {}: {w}", f.id);
-                }
                 results.quantities.extend(out.quantities);
                 results
                     .studies
                     .push(StudyRecord::ok(&f.id, &f.title, elapsed));
             }
-            Err(message) => {
-                eprintln!("error: {message}");
-                failures.push(message.clone());
+            Outcome::Failed(message) => {
+                failures.push((f.id.clone(), message.clone()));
                 results
                     .studies
                     .push(StudyRecord::failed(&f.id, &f.title, elapsed, message));
             }
+            Outcome::Interrupted => {
+                interrupted.push(f.id.clone());
+                results.studies.push(StudyRecord::failed(
+                    &f.id,
+                    &f.title,
+                    elapsed,
+                    "interrupted before it finished",
+                ));
+            }
         }
     }
     let merged = pipeline::merge_results(&args.out, results).context("writing results.json")?;
+    if let Some(aside) = &merged.set_aside {
+        eprintln!(
+            "warning: the previous results.json could not be read; it was moved to {}",
+            aside.display()
+        );
+    }
+    let merged = merged.results;
     let wall = started.elapsed().as_secs_f64();
     timings.push_str(&format!("| **whole run (wall)** | {wall:.2} |\n"));
     pipeline::write_report(&args.out, &merged, &timings).context("writing REPORT.md")?;
@@ -168,17 +239,37 @@ fn main() -> Result<()> {
         experiments.len(),
         wall
     );
-    if load_failures > 0 || !failures.is_empty() {
-        bail!(
-            "{} experiment file(s) invalid, {} study(ies) failed{}",
-            load_failures,
-            failures.len(),
-            if failures.is_empty() {
-                String::new()
+    if !interrupted.is_empty() || INTERRUPTED.load(Ordering::Relaxed) {
+        eprintln!(
+            "interrupted: {} study(ies) did not finish ({}); their previous results are kept, marked stale",
+            interrupted.len(),
+            interrupted.join(", ")
+        );
+        return Ok(ExitCode::from(130));
+    }
+    if load_failures > 0 {
+        eprintln!(
+            "error: {load_failures} experiment file{} invalid (see above); {} not run",
+            if load_failures == 1 { " is" } else { "s are" },
+            if load_failures == 1 {
+                "it was"
             } else {
-                format!(": {}", failures.join("; "))
+                "they were"
             }
         );
     }
-    Ok(())
+    if !failures.is_empty() {
+        let n = failures.len();
+        eprintln!(
+            "error: {n} {} failed (previous results kept, marked stale; the other studies' outputs are written):",
+            if n == 1 { "study" } else { "studies" }
+        );
+        for (id, message) in &failures {
+            eprintln!("  {id}: {message}");
+        }
+    }
+    if load_failures > 0 || !failures.is_empty() {
+        return Ok(ExitCode::FAILURE);
+    }
+    Ok(ExitCode::SUCCESS)
 }

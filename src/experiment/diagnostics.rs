@@ -88,10 +88,16 @@ impl fmt::Display for Report<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let n = self.problems.len();
         let path = self.path.display();
-        write!(f, "{path} has {n} problem{}:", if n == 1 { "" } else { "s" })?;
+        write!(
+            f,
+            "{path} has {n} problem{}:",
+            if n == 1 { "" } else { "s" }
+        )?;
         for p in self.problems {
             match p.location {
-                Some((line, col)) => write!(f, "\n  {path}:{line}:{col}: `{}`: {}", p.field, p.message)?,
+                Some((line, col)) => {
+                    write!(f, "\n  {path}:{line}:{col}: `{}`: {}", p.field, p.message)?
+                }
                 None => write!(f, "\n  {path}: `{}`: {}", p.field, p.message)?,
             }
             if let (Some(x), Some((line, _))) = (&p.excerpt, p.location) {
@@ -209,9 +215,12 @@ pub fn parse_structure<'t>(
                     // Required keys are the walk's to report; serde only repeats
                     // one the walk pruned.
                     if walker.problems.is_empty() && !walker.missing.contains(name) {
-                        walker
-                            .problems
-                            .push(Problem::at(text, e.span(), name.to_string(), message.clone()));
+                        walker.problems.push(Problem::at(
+                            text,
+                            e.span(),
+                            name.to_string(),
+                            message.clone(),
+                        ));
                     }
                     break;
                 }
@@ -288,7 +297,11 @@ fn placeholder(shape: &Shape, span: &Range<usize>) -> Option<Spanned<DeValue<'st
 
 /// Removes the innermost key (or array element) whose key or value contains byte
 /// `offset`; returns its dotted path and the span from its key to its value.
-fn prune_at(table: &mut DeTable<'_>, offset: usize, prefix: &str) -> Option<(String, Range<usize>)> {
+fn prune_at(
+    table: &mut DeTable<'_>,
+    offset: usize,
+    prefix: &str,
+) -> Option<(String, Range<usize>)> {
     let mut hit: Option<(String, Range<usize>)> = None;
     for (k, v) in table.iter_mut() {
         let (ks, vs) = (k.span(), v.span());
@@ -472,10 +485,7 @@ impl Walker<'_> {
                 }
                 let hint = nearest(s, variants.iter().copied())
                     .map_or(String::new(), |n| format!("; did you mean \"{n}\"?"));
-                let message = format!(
-                    "is \"{s}\"; must be one of {}{hint}",
-                    quoted_list(variants)
-                );
+                let message = format!("is \"{s}\"; must be one of {}{hint}", quoted_list(variants));
                 self.push(span.clone(), path.to_string(), message);
                 false
             }

@@ -9,8 +9,8 @@
 //! study kind in [`check_kind`].
 
 use crate::error::ModelError;
-use crate::experiment::diagnostics::{Report, locate, parse_structure};
 pub use crate::experiment::diagnostics::{Excerpt, Problem};
+use crate::experiment::diagnostics::{Report, locate, parse_structure};
 use crate::experiment::spec::*;
 use crate::model::device::{DRIVE_FIELD, Device};
 use crate::model::drive::Waveform;
@@ -49,9 +49,9 @@ pub struct Experiment {
 }
 
 /// Largest plate grid a file may ask for: the studies' modal analysis is a dense
-/// symmetric eigen-solve, O(N³) in time and 8N² bytes, which at 2000 nodes is already
-/// seconds and 32 MB (the paper uses 20-80 nodes).
-pub const MAX_DIAPHRAGM_NODES: usize = 2000;
+/// symmetric eigen-solve, O(N³): 1.7 s at 1000 nodes, 50 s at 2000 (release, one
+/// core), and the paper uses 20-80 nodes.
+pub const MAX_DIAPHRAGM_NODES: usize = 1000;
 
 /// Largest orifice grid: every coupled step solves it a few times in O(N); 10 000
 /// nodes is 500 times the paper's ~20 and keeps a study within minutes.
@@ -223,7 +223,9 @@ fn check_geometry(f: &ExperimentFile, c: &mut Checker<'_>) {
     let Ok(dev) = preset_with_overrides(d) else {
         return;
     };
-    let mm = |x: f64| x * 1e3;
+    // Millimetres, rounded to 7 significant digits so 13 mm does not print as
+    // 13.000000000000002.
+    let mm = |x: f64| format!("{:.6e}", x * 1e3).parse::<f64>().unwrap_or(x * 1e3);
     let r_d = mm(dev.diaphragm.radius);
     // A relation is only worth stating between sizes that are themselves valid.
     let valid = |c: &Checker<'_>, fields: &[&str]| {
@@ -231,7 +233,12 @@ fn check_geometry(f: &ExperimentFile, c: &mut Checker<'_>) {
             .iter()
             .any(|p| fields.iter().any(|f| p.field == format!("device.{f}")))
     };
-    let sizes_ok = |c: &Checker<'_>, f: &str| valid(c, &[f, "diaphragm_radius_mm", "g_um"]);
+    let scale = if d.preset == Preset::PressureJump {
+        "g_um"
+    } else {
+        "diaphragm_radius_mm"
+    };
+    let sizes_ok = |c: &Checker<'_>, f: &str| valid(c, &[f, "diaphragm_radius_mm", scale]);
     if sizes_ok(c, "piezo_radius_mm") && dev.piezo.radius > dev.diaphragm.radius {
         let field = if d.piezo_radius_mm.is_some() {
             "device.piezo_radius_mm"

@@ -13,6 +13,7 @@ pub mod studies;
 
 use crate::error::ModelError;
 use crate::figure::Figure;
+use crate::model::regime::{Conditions, regime_warnings};
 use crate::output::results::Quantity;
 pub use load::{Experiment, ExperimentError, load, parse};
 use spec::StudyKind;
@@ -128,6 +129,36 @@ impl Context<'_> {
         }
     }
 
+    /// Regime warnings ([`regime_warnings`]) for `device` under this file's drive
+    /// and grid with time step `dt` (s; `None` when not yet chosen), as report lines.
+    /// Studies that sweep the device call it per swept device; [`run`] adds those of
+    /// the file's own device.
+    pub fn regime_warnings(
+        &self,
+        device: &crate::model::device::Device,
+        dt: Option<f64>,
+    ) -> Vec<String> {
+        let f = &self.experiment.file;
+        let Some(gas) = simulates_gas(f.kind) else {
+            return vec![];
+        };
+        let conditions = Conditions {
+            voltage: load::drive_amplitude(&f.drive, device),
+            drive_frequency_hz: match (f.drive.waveform, f.drive.frequency) {
+                (spec::WaveformKind::Sine, Some(spec::FrequencySpec::Hz(hz))) => Some(hz),
+                _ => None,
+            },
+            sine: f.drive.waveform == spec::WaveformKind::Sine,
+            dt,
+            diaphragm_nodes: f.grid.diaphragm_nodes,
+            gas,
+        };
+        regime_warnings(device, &conditions)
+            .into_iter()
+            .map(|w| format!("{} [{}]", w.message, w.code))
+            .collect()
+    }
+
     /// The study's device (built from the checked `[device]` table).
     pub fn device(&self) -> Result<crate::model::device::Device, StudyError> {
         let f = &self.experiment.file;
@@ -135,12 +166,33 @@ impl Context<'_> {
     }
 }
 
-/// Runs a study and compares its quantities with the file's references.
+/// Whether a kind simulates the cavity gas and orifice (`Some(true)`), the plate
+/// alone (`Some(false)`), or no device at all (`None`): which regime checks apply.
+fn simulates_gas(kind: StudyKind) -> Option<bool> {
+    match kind {
+        StudyKind::Resonance | StudyKind::PztSizing => Some(false),
+        StudyKind::Demands => None,
+        StudyKind::Crossing
+        | StudyKind::StepResponse
+        | StudyKind::HelmholtzThreshold
+        | StudyKind::OptimumScaling
+        | StudyKind::FrequencyResponse => Some(true),
+    }
+}
+
+/// Runs a study and compares its quantities with the file's references. The regime
+/// warnings of the file's device come first in the output's warnings, then the
+/// study's own (duplicates removed).
 pub fn run(experiment: &Experiment, progress: &dyn Progress) -> Result<StudyOutput, StudyError> {
     let ctx = Context {
         experiment,
         progress,
     };
+    let file_dt = experiment.file.grid.dt_us.map(|us| us * 1e-6);
+    let regime = ctx
+        .device()
+        .map(|d| ctx.regime_warnings(&d, file_dt))
+        .unwrap_or_default();
     let mut out = match experiment.file.kind {
         StudyKind::Resonance => studies::resonance::run(&ctx)?,
         StudyKind::Crossing => studies::crossing::run(&ctx)?,
@@ -151,6 +203,12 @@ pub fn run(experiment: &Experiment, progress: &dyn Progress) -> Result<StudyOutp
         StudyKind::FrequencyResponse => studies::frequency_response::run(&ctx)?,
         StudyKind::Demands => studies::demands::run(&ctx)?,
     };
+    let own = std::mem::take(&mut out.warnings);
+    for w in regime.into_iter().chain(own) {
+        if !out.warnings.contains(&w) {
+            out.warnings.push(w);
+        }
+    }
     let f = &experiment.file;
     for q in &mut out.quantities {
         if let Some(r) = f.references.iter().find(|r| r.id == q.id) {

@@ -395,10 +395,7 @@ impl<'de> Deserializer<'de> for Probe<'_> {
             next: 0,
         });
         self.record(Shape::Tuple(
-            slots
-                .into_iter()
-                .map(|s| s.unwrap_or(Shape::Any))
-                .collect(),
+            slots.into_iter().map(|s| s.unwrap_or(Shape::Any)).collect(),
         ));
         result
     }
@@ -497,7 +494,10 @@ impl<'de> de::MapAccess<'de> for ProbeMap<'_> {
         Ok(None)
     }
 
-    fn next_value_seed<V: DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, ProbeError> {
+    fn next_value_seed<V: DeserializeSeed<'de>>(
+        &mut self,
+        seed: V,
+    ) -> Result<V::Value, ProbeError> {
         let i = self.next;
         self.next += 1;
         let mut scratch = None;
@@ -563,7 +563,10 @@ impl<'de> de::VariantAccess<'de> for ProbeEnum {
         Ok(())
     }
 
-    fn newtype_variant_seed<T: DeserializeSeed<'de>>(self, seed: T) -> Result<T::Value, ProbeError> {
+    fn newtype_variant_seed<T: DeserializeSeed<'de>>(
+        self,
+        seed: T,
+    ) -> Result<T::Value, ProbeError> {
         let mut ignored = None;
         seed.deserialize(Probe {
             omit: self.omit,
@@ -571,7 +574,11 @@ impl<'de> de::VariantAccess<'de> for ProbeEnum {
         })
     }
 
-    fn tuple_variant<V: Visitor<'de>>(self, len: usize, visitor: V) -> Result<V::Value, ProbeError> {
+    fn tuple_variant<V: Visitor<'de>>(
+        self,
+        len: usize,
+        visitor: V,
+    ) -> Result<V::Value, ProbeError> {
         let mut ignored = None;
         Probe {
             omit: self.omit,
@@ -636,7 +643,10 @@ mod tests {
     fn nearest_finds_misspellings_and_missing_units() {
         let keys = ["orifice_radius_mm", "orifice_length_mm", "preset", "g_um"];
         assert_eq!(nearest("orifice_radius", keys), Some("orifice_radius_mm"));
-        assert_eq!(nearest("orifice_raduis_mm", keys), Some("orifice_radius_mm"));
+        assert_eq!(
+            nearest("orifice_raduis_mm", keys),
+            Some("orifice_radius_mm")
+        );
         assert_eq!(nearest("prest", keys), Some("preset"));
         assert_eq!(nearest("colour", keys), None);
         assert_eq!(nearest("titel", ["id", "title", "kind"]), Some("title"));

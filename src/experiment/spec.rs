@@ -185,9 +185,7 @@ impl<'de> Deserialize<'de> for FrequencySpec {
         impl serde::de::Visitor<'_> for FrequencyVisitor {
             type Value = FrequencySpec;
             fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str(
-                    "a frequency in Hz or one of \"eigenfrequency\", \"deflection_peak\"",
-                )
+                f.write_str("a frequency in Hz or one of \"eigenfrequency\", \"deflection_peak\"")
             }
             fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<FrequencySpec, E> {
                 Ok(FrequencySpec::Hz(v))

@@ -114,6 +114,10 @@ const PRESSURE_TOLERANCE: f64 = 1e-10;
 /// Corrector evaluations allowed per step before the step is declared diverged.
 const MAX_CORRECTIONS: usize = 30;
 
+/// Jet Mach number (on the isothermal sound speed) taken as runaway growth. The orifice
+/// model is a low-Mach one; a jet beyond Mach 10 is a diverging solution, not a flow.
+pub const RUNAWAY_MACH: f64 = 10.0;
+
 /// The coupled actuator simulation.
 #[derive(Debug, Clone)]
 pub struct Actuator {
@@ -379,6 +383,26 @@ impl Actuator {
             return Err(ModelError::Diverged {
                 time: t1,
                 what: "non-finite diaphragm deflection or jet velocity".into(),
+            });
+        }
+        // Runaway growth: states no plate or low-Mach orifice model can describe,
+        // caught while the numbers are still finite so the error says when.
+        if centre.abs() > self.device.diaphragm.radius {
+            return Err(ModelError::Diverged {
+                time: t1,
+                what: format!(
+                    "runaway growth: centre deflection {:.3e} m exceeds the diaphragm radius {:.3e} m",
+                    centre, self.device.diaphragm.radius
+                ),
+            });
+        }
+        let runaway_speed = RUNAWAY_MACH * air.kt().sqrt();
+        if outlet.abs() > runaway_speed {
+            return Err(ModelError::Diverged {
+                time: t1,
+                what: format!(
+                    "runaway growth: jet velocity {outlet:.3e} m/s exceeds {RUNAWAY_MACH} × the isothermal sound speed"
+                ),
             });
         }
         self.previous_pressure = (old.pressure, self.previous_pressure.0);

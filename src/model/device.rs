@@ -12,7 +12,7 @@
 use crate::error::{ModelError, Result, require_non_negative, require_positive};
 use crate::model::air::Air;
 use crate::model::laminate::{Laminate, Material, SectionProperties};
-use crate::model::modal::modal_analysis;
+use crate::model::modal::fundamental_mode;
 use crate::model::orifice::OrificeGeometry;
 use crate::model::plate::{Plate, PlateSpec};
 use std::f64::consts::PI;
@@ -176,7 +176,7 @@ impl Device {
     /// grid of `diaphragm_nodes` nodes, N·s/m³.
     pub fn critical_damping(&self, diaphragm_nodes: usize) -> Result<f64> {
         let plate = Plate::new(self.plate_spec(diaphragm_nodes))?;
-        Ok(modal_analysis(&plate, 1)?.fundamental().critical_damping)
+        Ok(fundamental_mode(&plate)?.critical_damping)
     }
 
     /// Drive voltage giving the field [`DRIVE_FIELD`] across this device's PZT, V.

@@ -2,8 +2,8 @@
 //!
 //! Diaphragm + PZT plate (`laminate`, `plate`, `banded`, `modal`), cavity (`cavity`),
 //! orifice (`orifice`), the drive (`drive`), the coupled time-stepping driver
-//! (`actuator`) and the device definitions (`device`). Nothing here knows about files,
-//! plots, rerun or egui.
+//! (`actuator`), the device definitions (`device`) and the regime checks (`regime`).
+//! Nothing here knows about files, plots, rerun or egui.
 
 pub mod actuator;
 pub mod air;
@@ -15,3 +15,4 @@ pub mod laminate;
 pub mod modal;
 pub mod orifice;
 pub mod plate;
+pub mod regime;

@@ -48,6 +48,63 @@ impl ModalAnalysis {
     }
 }
 
+/// The fundamental mode alone, by inverse iteration on K φ = ω² M φ with the plate's
+/// banded factorisation: O(N) per iteration, so it serves any grid (the dense
+/// [`modal_analysis`] is O(N³)). Mode 1 is positive everywhere, so a uniform start
+/// is never orthogonal to it, and the iteration contracts by (ω₁/ω₂)² ≈ 1/15 per step.
+pub fn fundamental_mode(plate: &Plate) -> Result<Mode> {
+    let n = plate.n_free();
+    let k = plate.stiffness();
+    let ldl = k.factor()?;
+    let m = plate.mass();
+    let mut x = vec![1.0; n];
+    let mut kx = vec![0.0; n];
+    let mut lambda = f64::NAN;
+    for _ in 0..500 {
+        let mut y: Vec<f64> = x.iter().zip(m).map(|(x, m)| x * m).collect();
+        ldl.solve_in_place(&mut y);
+        let norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(ModelError::Singular(
+                "inverse iteration for plate mode 1 broke down".into(),
+            ));
+        }
+        x = y.into_iter().map(|v| v / norm).collect();
+        k.mul_into(&x, &mut kx);
+        let xkx: f64 = x.iter().zip(&kx).map(|(a, b)| a * b).sum();
+        let xmx: f64 = x.iter().zip(m).map(|(a, m)| a * a * m).sum();
+        let next = xkx / xmx;
+        let converged = (next - lambda).abs() <= 1e-14 * next.abs();
+        lambda = next;
+        if converged {
+            break;
+        }
+    }
+    if !(lambda.is_finite() && lambda > 0.0) {
+        return Err(ModelError::Singular(format!(
+            "plate eigenvalue {lambda:e} is not positive"
+        )));
+    }
+    let omega = lambda.sqrt();
+    let peak = x
+        .iter()
+        .copied()
+        .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .unwrap_or(1.0);
+    let mut shape: Vec<f64> = x.iter().map(|v| v / peak).collect();
+    let modal_mass: f64 = shape.iter().zip(m).map(|(p, m)| p * p * m).sum();
+    let area_norm: f64 = shape.iter().zip(plate.area()).map(|(p, a)| p * p * a).sum();
+    let critical_damping = 2.0 * omega * modal_mass / area_norm;
+    shape.push(0.0);
+    Ok(Mode {
+        frequency_hz: omega / (2.0 * PI),
+        shape,
+        modal_mass,
+        critical_damping,
+        damping_ratio: plate.spec().damping / critical_damping,
+    })
+}
+
 /// Computes the `count` lowest modes of `plate` (at least 1, at most the unknowns).
 pub fn modal_analysis(plate: &Plate, count: usize) -> Result<ModalAnalysis> {
     let n = plate.n_free();
@@ -103,4 +160,32 @@ pub fn modal_analysis(plate: &Plate, count: usize) -> Result<ModalAnalysis> {
         radii: plate.grid().nodes.clone(),
         modes,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::device::Device;
+
+    #[test]
+    fn inverse_iteration_matches_the_dense_fundamental() {
+        for nodes in [8, 40, 120] {
+            let plate = Plate::new(Device::crook().plate_spec(nodes)).expect("plate");
+            let dense = modal_analysis(&plate, 1).expect("dense");
+            let dense = dense.fundamental();
+            let fast = fundamental_mode(&plate).expect("inverse iteration");
+            // The dense solver resolves the smallest eigenvalue only to ~ε·λ_max/λ_min
+            // (λ_max/λ_min ~ N⁴: 2e8 at 120 nodes), so agreement is tested to 1e-7.
+            let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+            assert!(rel(fast.frequency_hz, dense.frequency_hz) < 1e-7);
+            assert!(rel(fast.critical_damping, dense.critical_damping) < 1e-6);
+            let shape_err = fast
+                .shape
+                .iter()
+                .zip(&dense.shape)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(shape_err < 1e-5, "shape differs by {shape_err}");
+        }
+    }
 }

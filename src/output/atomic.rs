@@ -101,9 +101,58 @@ fn sync_dir(dir: &Path) {
     }
 }
 
+/// Removes the temporaries that writers killed mid-write (SIGKILL, power loss) left
+/// in `dir`: files named `.<target>.tmp-<pid>-<n>` whose process is gone. On Linux a
+/// process is gone when `/proc/<pid>` is; elsewhere a temporary older than ten
+/// minutes is taken as abandoned (no write takes that long). Returns what it removed;
+/// errors (an unreadable directory) remove nothing.
+pub fn remove_stale_temporaries(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return vec![];
+    };
+    let proc_fs = Path::new("/proc/self").exists();
+    let mut removed = vec![];
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name.to_str().and_then(temporary_pid) else {
+            continue;
+        };
+        let abandoned = if proc_fs {
+            pid != std::process::id() && !Path::new("/proc").join(pid.to_string()).exists()
+        } else {
+            entry
+                .metadata()
+                .and_then(|m| m.modified())
+                .ok()
+                .and_then(|t| t.elapsed().ok())
+                .is_some_and(|age| age.as_secs() > 600)
+        };
+        if abandoned && fs::remove_file(entry.path()).is_ok() {
+            removed.push(entry.path());
+        }
+    }
+    removed
+}
+
+/// The writer's pid of a temporary's file name `.<target>.tmp-<pid>-<n>`.
+pub fn temporary_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?;
+    let (_, suffix) = rest.rsplit_once(".tmp-")?;
+    let (pid, n) = suffix.split_once('-')?;
+    n.parse::<u64>().ok()?;
+    pid.parse().ok()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn temporary_names_are_recognised() {
+        assert_eq!(temporary_pid(".fig2.png.tmp-1234-7"), Some(1234));
+        assert_eq!(temporary_pid("fig2.png"), None);
+        assert_eq!(temporary_pid(".fig2.png.tmp-x-7"), None);
+    }
 
     #[test]
     fn path_without_file_name_is_an_error() {

@@ -1,11 +1,11 @@
 //! One module per study kind. Each exposes `run(&Context) -> Result<StudyOutput, _>`.
 
 pub mod common;
-pub mod resonance;
 pub mod crossing;
-pub mod step_response;
+pub mod demands;
+pub mod frequency_response;
 pub mod helmholtz_threshold;
 pub mod optimum_scaling;
 pub mod pzt_sizing;
-pub mod frequency_response;
-pub mod demands;
+pub mod resonance;
+pub mod step_response;
