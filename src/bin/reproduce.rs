@@ -239,11 +239,16 @@ fn run() -> Result<ExitCode> {
         experiments.len(),
         wall
     );
-    if !interrupted.is_empty() || INTERRUPTED.load(Ordering::Relaxed) {
+    if !interrupted.is_empty() {
         eprintln!(
-            "interrupted: {} study(ies) did not finish ({}); their previous results are kept, marked stale",
-            interrupted.len(),
+            "interrupted: {} did not finish; their previous results are kept, marked stale",
             interrupted.join(", ")
+        );
+        return Ok(ExitCode::from(130));
+    }
+    if INTERRUPTED.load(Ordering::Relaxed) {
+        eprintln!(
+            "interrupted while writing: every study had finished and its outputs are complete"
         );
         return Ok(ExitCode::from(130));
     }

@@ -140,7 +140,10 @@ fn excerpt(text: &str, span: Range<usize>) -> Excerpt {
     let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
     let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
     let line = text[line_start..line_end].trim_end_matches('\r');
-    let end = floor_boundary(text, span.end.clamp(start, line_start + line.len()));
+    // A span can start on the line's trailing '\r' (stray carriage returns are a
+    // syntax error), past the trimmed line: underline one column there.
+    let line_stop = (line_start + line.len()).max(start);
+    let end = floor_boundary(text, span.end.clamp(start, line_stop));
     let column = text[line_start..start].chars().count() + 1;
     Excerpt {
         text: line.replace('\t', " "),
@@ -174,12 +177,11 @@ pub fn parse_structure<'t>(
         return Err(syntax
             .iter()
             .map(|e| {
-                Problem::at(
-                    text,
-                    e.span(),
-                    "(syntax)",
-                    format!("TOML syntax error: {}", e.message().trim()),
-                )
+                let mut message = format!("TOML syntax error: {}", e.message().trim());
+                if let Some(span) = e.span().filter(|_| message.ends_with("duplicate key")) {
+                    message.push_str(&format!(" `{}`", shown(text, &span)));
+                }
+                Problem::at(text, e.span(), "(syntax)", message)
             })
             .collect());
     }
@@ -661,4 +663,29 @@ fn split_indices(segment: &str) -> (&str, Vec<usize>) {
         .filter_map(|p| p.strip_suffix(']').and_then(|n| n.parse().ok()))
         .collect();
     (key, indices)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Found by the fuzz target: an error span on a stray '\r' lies past the line
+    /// once its trailing '\r's are trimmed.
+    #[test]
+    fn excerpt_of_a_span_on_trailing_carriage_returns() {
+        let text = "kind = \"resonance\"\r\r\r\n[device]\n";
+        let start = text.find('\r').expect("cr") + 1;
+        let x = excerpt(text, start..start + 1);
+        assert_eq!(x.text, "kind = \"resonance\"");
+        assert_eq!(x.width, 1);
+        let problems = parse_structure(text).expect_err("stray carriage returns");
+        assert!(!problems.is_empty());
+    }
+
+    #[test]
+    fn line_col_counts_characters_not_bytes() {
+        assert_eq!(line_col("µµ = 1\nab", 4), (1, 3));
+        assert_eq!(line_col("a\nbc", 4), (2, 3));
+        assert_eq!(line_col("a", 99), (1, 2));
+    }
 }

@@ -104,7 +104,9 @@ impl Checker<'_> {
 
     fn range(&mut self, field: &str, r: &RangeSpec, min: f64, max: f64) {
         for (name, v) in [("from", r.from), ("to", r.to)] {
-            if !(v.is_finite() && v >= min && v <= max) {
+            // A log range from 0 gets the log message below, not this one too.
+            let log_start = r.log && name == "from" && v <= 0.0;
+            if !log_start && !(v.is_finite() && v >= min && v <= max) {
                 self.push(
                     format!("{field}.{name}"),
                     format!("is {v}; must be in [{min}, {max}]"),
@@ -126,7 +128,10 @@ impl Checker<'_> {
         if r.log && r.from <= 0.0 {
             self.push(
                 format!("{field}.from"),
-                "must be > 0 on a logarithmic range",
+                format!(
+                    "is {}; must be > 0 on a logarithmic range (and in [{min}, {max}])",
+                    r.from
+                ),
             );
         }
     }
@@ -288,7 +293,7 @@ fn check(f: &ExperimentFile, c: &mut Checker<'_>) {
     match d.preset {
         Preset::PressureJump if d.g_um.is_none() => c.push(
             "device.g_um",
-            "the pressure_jump preset needs its scale g_um",
+            "is missing; the pressure_jump preset needs its scale g_um (µm, finite and > 0)",
         ),
         Preset::Crook => {
             if d.g_um.is_some() {
