@@ -106,7 +106,7 @@ impl Checker<'_> {
         for (name, v) in [("from", r.from), ("to", r.to)] {
             // A log range from 0 gets the log message below, not this one too.
             let log_start = r.log && name == "from" && v <= 0.0;
-            if !log_start && !(v.is_finite() && v >= min && v <= max) {
+            if !(log_start || v.is_finite() && v >= min && v <= max) {
                 self.push(
                     format!("{field}.{name}"),
                     format!("is {v}; must be in [{min}, {max}]"),
