@@ -166,15 +166,24 @@ fn shown(text: &str, span: &Range<usize>) -> String {
     }
 }
 
-/// Parses `text` and returns the deserialized file, or every syntax and structural
-/// problem found.
-pub fn parse_structure<'t>(
-    text: &'t str,
-) -> Result<(ExperimentFile, Spanned<DeTable<'t>>), Vec<Problem>> {
+/// The outcome of the syntax and structure passes.
+pub struct Structure<'t> {
+    /// The deserialized file: the file itself when `problems` is empty; otherwise a
+    /// stand-in (offending keys pruned, missing ones filled) on which the semantic
+    /// checks of the untouched tables can still run. `None` after a syntax error.
+    pub file: Option<ExperimentFile>,
+    /// The parsed document with every key's and value's span.
+    pub doc: Spanned<DeTable<'t>>,
+    /// Every syntax or structural problem, in file order.
+    pub problems: Vec<Problem>,
+}
+
+/// Parses `text` and checks its structure against the schema.
+pub fn parse_structure(text: &str) -> Structure<'_> {
     let (doc, syntax) = DeTable::parse_recoverable(text);
     if !syntax.is_empty() {
         // The recovered document would give follow-on noise; syntax first.
-        return Err(syntax
+        let problems = syntax
             .iter()
             .map(|e| {
                 let mut message = format!("TOML syntax error: {}", e.message().trim());
@@ -183,7 +192,12 @@ pub fn parse_structure<'t>(
                 }
                 Problem::at(text, e.span(), "(syntax)", message)
             })
-            .collect());
+            .collect();
+        return Structure {
+            file: None,
+            doc,
+            problems,
+        };
     }
     let mut pruned = doc.clone();
     let mut walker = Walker {
@@ -251,15 +265,18 @@ pub fn parse_structure<'t>(
     }
     let mut problems = walker.problems;
     problems.sort_by_key(|p| p.location.unwrap_or((usize::MAX, 0)));
-    match file {
-        Some(f) if problems.is_empty() => Ok((f, doc)),
-        _ if problems.is_empty() => Err(vec![Problem::at(
+    if file.is_none() && problems.is_empty() {
+        problems.push(Problem::at(
             text,
             None,
             "(file)",
             "could not be read as an experiment file",
-        )]),
-        _ => Err(problems),
+        ));
+    }
+    Structure {
+        file,
+        doc,
+        problems,
     }
 }
 
@@ -678,8 +695,8 @@ mod tests {
         let x = excerpt(text, start..start + 1);
         assert_eq!(x.text, "kind = \"resonance\"");
         assert_eq!(x.width, 1);
-        let problems = parse_structure(text).expect_err("stray carriage returns");
-        assert!(!problems.is_empty());
+        let structure = parse_structure(text);
+        assert!(structure.file.is_none() && !structure.problems.is_empty());
     }
 
     #[test]

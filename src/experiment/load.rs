@@ -106,7 +106,8 @@ impl Checker<'_> {
         for (name, v) in [("from", r.from), ("to", r.to)] {
             // A log range from 0 gets the log message below, not this one too.
             let log_start = r.log && name == "from" && v <= 0.0;
-            if !log_start && !(v.is_finite() && v >= min && v <= max) {
+            let in_range = v.is_finite() && v >= min && v <= max;
+            if !(log_start || in_range) {
                 self.push(
                     format!("{field}.{name}"),
                     format!("is {v}; must be in [{min}, {max}]"),
@@ -152,30 +153,48 @@ pub fn parse(text: &str, path: &Path) -> Result<Experiment, ExperimentError> {
         path: path.to_path_buf(),
         problems,
     };
-    let (file, doc) = parse_structure(text).map_err(invalid)?;
+    let structure = parse_structure(text);
+    let Some(file) = structure.file else {
+        return Err(invalid(structure.problems));
+    };
+    let structural = structure.problems;
     let mut c = Checker {
         text,
-        doc: doc.get_ref(),
+        doc: structure.doc.get_ref(),
         problems: vec![],
     };
     check(&file, &mut c);
     check_geometry(&file, &mut c);
-    if c.problems.is_empty() {
+    if structural.is_empty() && c.problems.is_empty() {
         // Building the device catches what only the model knows.
         if let Err(e) = build_device(&file.device, file.grid.diaphragm_nodes) {
             push_model_error(&mut c, &e);
         }
     }
-    if c.problems.is_empty() {
-        Ok(Experiment {
+    if structural.is_empty() && c.problems.is_empty() {
+        return Ok(Experiment {
             path: path.to_path_buf(),
             file,
-        })
-    } else {
-        let mut problems = c.problems;
-        problems.sort_by_key(|p| p.location.unwrap_or((usize::MAX, 0)));
-        Err(invalid(problems))
+        });
     }
+    // With structural problems the checks ran on a stand-in; only what they say about
+    // tables the structure pass found nothing wrong with is real.
+    let top = |field: &str| field.split(['.', '[']).next().unwrap_or("").to_string();
+    let mut blocked: Vec<String> = structural.iter().map(|p| top(&p.field)).collect();
+    if blocked.iter().any(|t| t == "id") {
+        blocked.push("reference".into()); // reference ids are checked against the id
+    }
+    if blocked.iter().any(|t| t == "kind") {
+        blocked.push("drive".into()); // some kinds constrain the drive
+    }
+    let mut problems = structural;
+    problems.extend(
+        c.problems
+            .into_iter()
+            .filter(|p| !blocked.contains(&top(&p.field))),
+    );
+    problems.sort_by_key(|p| p.location.unwrap_or((usize::MAX, 0)));
+    Err(invalid(problems))
 }
 
 /// Maps a model parameter name to the experiment-file field it comes from, and the
