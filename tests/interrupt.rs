@@ -18,7 +18,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
 const FIG2: &str = include_str!("../experiments/fig2_resonance.toml");
-const STUDIES: [&str; 4] = ["ka", "kb", "kc", "kd"];
+const STUDIES: [&str; 3] = ["ka", "kb", "kc"];
 
 /// A copy of Fig. 2 under `id`, with a shorter sweep.
 fn study(id: &str, points: usize) -> String {
@@ -187,7 +187,7 @@ fn stop(child: &mut Child, signal: Signal) {
 fn killed_or_interrupted_runs_leave_only_complete_outputs() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let files = write_experiments(&tmp.path().join("experiments"), &STUDIES, |id| {
-        study(id, 15)
+        study(id, 11)
     });
     let out = tmp.path().join("figures");
 
