@@ -205,6 +205,9 @@ fn run() -> Result<ExitCode> {
                     .push(StudyRecord::ok(&f.id, &f.title, elapsed));
             }
             Outcome::Failed(message) => {
+                for w in experiment::file_regime_warnings(exp) {
+                    eprintln!("warning: {}: {w}", f.id);
+                }
                 failures.push((f.id.clone(), message.clone()));
                 results
                     .studies

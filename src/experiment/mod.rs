@@ -180,6 +180,20 @@ fn simulates_gas(kind: StudyKind) -> Option<bool> {
     }
 }
 
+/// Regime warnings of the file's own device, drive and time step (`grid.dt_us`):
+/// what [`run`] puts first in a study's warnings, and what a caller can still show
+/// when the study fails (they often explain why).
+pub fn file_regime_warnings(experiment: &Experiment) -> Vec<String> {
+    let ctx = Context {
+        experiment,
+        progress: &NoProgress,
+    };
+    let file_dt = experiment.file.grid.dt_us.map(|us| us * 1e-6);
+    ctx.device()
+        .map(|d| ctx.regime_warnings(&d, file_dt))
+        .unwrap_or_default()
+}
+
 /// Runs a study and compares its quantities with the file's references. The regime
 /// warnings of the file's device come first in the output's warnings, then the
 /// study's own (duplicates removed).
@@ -188,11 +202,7 @@ pub fn run(experiment: &Experiment, progress: &dyn Progress) -> Result<StudyOutp
         experiment,
         progress,
     };
-    let file_dt = experiment.file.grid.dt_us.map(|us| us * 1e-6);
-    let regime = ctx
-        .device()
-        .map(|d| ctx.regime_warnings(&d, file_dt))
-        .unwrap_or_default();
+    let regime = file_regime_warnings(experiment);
     let mut out = match experiment.file.kind {
         StudyKind::Resonance => studies::resonance::run(&ctx)?,
         StudyKind::Crossing => studies::crossing::run(&ctx)?,

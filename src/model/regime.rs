@@ -107,11 +107,11 @@ pub fn regime_warnings(device: &Device, c: &Conditions) -> Vec<Warning> {
             out.push(Warning {
                 code: "large_deflection".into(),
                 message: format!(
-                    "static centre deflection at {} V is {} µm = {:.2} × the plate thickness {} µm \
+                    "static centre deflection at {} V is {} µm = {} × the plate thickness {} µm \
                      (> {MAX_DEFLECTION_RATIO}): linear plate theory underestimates the stiffness",
                     sig(c.voltage),
                     sig(w0.abs() * 1e6),
-                    ratio,
+                    sig(ratio),
                     sig(thickness * 1e6)
                 ),
             });
