@@ -3,11 +3,17 @@
 //! The same analytic model, but evaluated with the physical formulas of `theory.rs`
 //! ([`DesignProblem::evaluate`]) and the physical form of every requirement, never with
 //! the GP's exponents. A grid of `points_per_axis` log-spaced values per free variable
-//! covers the fabrication box; the best feasible point becomes the centre of a box
-//! `shrink` times narrower, clipped to the original one, and the search repeats for
-//! `levels` levels. The grid is dense (points_per_axis⁵ points per level), so it does
-//! not rely on convexity to find the neighbourhood of the optimum; the zoom only buys
-//! the last digits.
+//! covers the fabrication box (points_per_axis⁵ designs). The next level's box is the
+//! bounding box of every feasible grid point whose velocity is within a margin τ of the
+//! best one, U ≥ U_best·e^{−τ}, padded by two grid spacings and clipped to the original
+//! box; τ starts at 1 (a factor e) and is multiplied by `shrink` at every level.
+//!
+//! Why not simply zoom around the best point: near the optimum the feasible set is a
+//! thin wedge between several active constraints, and a coarse grid's best point can sit
+//! far from it along a ridge where the velocity barely changes (the diaphragm radius,
+//! whose sensitivity is small, is the usual one). A box that shrinks around that point
+//! loses the optimum. The near-optimal set is elongated along such ridges, so its
+//! bounding box keeps them; it shrinks only as fast as the margin τ.
 
 use crate::design::DesignError;
 use crate::design::problem::{DESIGN_VARIABLES, DesignProblem, DesignVector, VARIABLE_NAMES};
@@ -20,7 +26,7 @@ pub struct BruteForceSettings {
     pub points_per_axis: usize,
     /// Zoom levels.
     pub levels: usize,
-    /// Box width ratio between two levels.
+    /// Ratio of the near-optimal margin τ between two levels (τ₀ = 1).
     pub shrink: f64,
 }
 
@@ -36,6 +42,10 @@ pub struct BruteForceResult {
     /// Grid spacing of the last level, relative (Δ ln x of the widest free axis).
     pub final_spacing: f64,
 }
+
+/// Fraction of the box width added on each side of the near-optimal set (at least two
+/// grid spacings): room for the thin wedge at the optimum that the grid may not sample.
+const PAD_FRACTION: f64 = 0.2;
 
 /// Relative slack on the requirements when checking a grid point (round-off only).
 const FEASIBILITY_SLACK: f64 = 1e-12;
@@ -71,6 +81,7 @@ pub fn brute_force(
     let mut best: Option<(f64, [f64; DESIGN_VARIABLES])> = None;
     let mut evaluations = 0u64;
     let mut spacing = 0.0;
+    let mut margin: f64 = 1.0;
     for _ in 0..settings.levels {
         let axes: Vec<Vec<f64>> = current
             .iter()
@@ -90,7 +101,7 @@ pub fn brute_force(
             .fold(0.0, f64::max);
         let total: usize = axes.iter().map(Vec::len).product();
         evaluations += total as u64;
-        let level_best = (0..total)
+        let feasible: Vec<(f64, [f64; DESIGN_VARIABLES])> = (0..total)
             .into_par_iter()
             .filter_map(|mut k| {
                 let mut y = [0.0; DESIGN_VARIABLES];
@@ -103,24 +114,38 @@ pub fn brute_force(
                 (perf.velocity.is_finite() && problem.is_feasible(&perf, FEASIBILITY_SLACK))
                     .then_some((perf.velocity, y))
             })
-            .reduce_with(|a, b| if b.0 > a.0 { b } else { a });
-        if let Some(candidate) = level_best
+            .collect();
+        if let Some(candidate) = feasible
+            .iter()
+            .copied()
+            .reduce(|a, b| if b.0 > a.0 { b } else { a })
             && best.is_none_or(|b| candidate.0 > b.0)
         {
             best = Some(candidate);
         }
-        let Some((_, centre)) = best else {
+        let Some((u_best, centre)) = best else {
             return Err(DesignError::BruteForce(
                 "no grid point meets every requirement".into(),
             ));
         };
+        let threshold = u_best * (-margin).exp();
+        let mut lo = centre;
+        let mut hi = centre;
+        for (u, y) in &feasible {
+            if *u >= threshold {
+                for i in 0..DESIGN_VARIABLES {
+                    lo[i] = lo[i].min(y[i]);
+                    hi[i] = hi[i].max(y[i]);
+                }
+            }
+        }
         for i in 0..DESIGN_VARIABLES {
             let (olo, ohi) = outer[i];
-            let half = 0.5 * settings.shrink * (current[i].1 - current[i].0);
-            let lo = (centre[i] - half).max(olo);
-            let hi = (centre[i] + half).min(ohi);
-            current[i] = (lo, hi);
+            let width = current[i].1 - current[i].0;
+            let pad = (2.0 * width / (n - 1) as f64).max(PAD_FRACTION * width);
+            current[i] = ((lo[i] - pad).max(olo), (hi[i] + pad).min(ohi));
         }
+        margin *= settings.shrink;
     }
     let (velocity, y) = best.ok_or_else(|| DesignError::BruteForce("no feasible point".into()))?;
     Ok(BruteForceResult {

@@ -312,6 +312,8 @@ pub struct DesignProblem {
     /// The diaphragm's monomial laws.
     pub laws: PlateLaws,
     constraints: Vec<DesignConstraint>,
+    /// A constraint relaxed to g ≤ e^δ (name, δ): finite-difference checks of duals.
+    relaxation: Option<(String, f64)>,
 }
 
 /// A constraint at the optimum.
@@ -377,13 +379,7 @@ impl DesignProblem {
     pub fn new(requirements: Requirements) -> Result<DesignProblem, DesignError> {
         requirements.template.validate()?;
         let laws = PlateLaws::from_solver(&requirements.template, requirements.diaphragm_nodes)?;
-        let mut p = DesignProblem {
-            requirements,
-            laws,
-            constraints: vec![],
-        };
-        p.constraints = p.build_constraints();
-        Ok(p)
+        Ok(DesignProblem::with_laws(requirements, laws))
     }
 
     /// The problem with plate laws already computed (for sweeps over requirements that
@@ -393,9 +389,17 @@ impl DesignProblem {
             requirements,
             laws,
             constraints: vec![],
+            relaxation: None,
         };
         p.constraints = p.build_constraints();
         p
+    }
+
+    /// The same problem with constraint `name` relaxed from g ≤ 1 to g ≤ e^δ; the change
+    /// of ln(velocity) over δ is what the constraint's dual predicts.
+    pub fn with_relaxation(mut self, name: &str, delta: f64) -> DesignProblem {
+        self.relaxation = Some((name.to_string(), delta));
+        self
     }
 
     /// The constraints (the slow-root model's condensed one at its initial point).
@@ -878,10 +882,15 @@ impl DesignProblem {
             if skip.contains(&c.name.as_str()) {
                 continue;
             }
-            let lhs = match (c.name.as_str(), condense_at) {
+            let mut lhs = match (c.name.as_str(), condense_at) {
                 ("puff_time_slow_root", Some(x)) => self.condensed_slow_root(x),
                 _ => c.gp.clone(),
             };
+            if let Some((name, delta)) = &self.relaxation
+                && *name == c.name
+            {
+                lhs = lhs.times(&self.mono((-delta).exp(), &[]));
+            }
             if c.equality {
                 gp.equal_one(&c.name, &c.label, lhs.terms[0].clone());
             } else {
