@@ -809,12 +809,12 @@ impl DesignProblem {
         let visc = theory::viscous_peak_velocity(&air, ro, l, dp)?;
         let inv = theory::inviscid_peak_velocity(&air, ro, l, volume, dp)?;
         let velocity = if r.inviscid_cap { visc.min(inv) } else { visc };
-        let device = resized(&r.template, rd, td);
+        let piezo_thickness = self.laws.piezo_thickness_ratio * td;
         Ok(Performance {
             design: *x,
-            piezo_radius: device.piezo.radius,
-            piezo_thickness: device.piezo.thickness,
-            drive_voltage: r.drive_field * device.piezo.thickness,
+            piezo_radius: self.laws.piezo_radius_ratio * rd,
+            piezo_thickness,
+            drive_voltage: r.drive_field * piezo_thickness,
             cavity_volume: volume,
             damping_ratio: zeta,
             puff_time_quasi_steady: tau_qs,
@@ -856,12 +856,17 @@ impl DesignProblem {
     /// Whether a design meets every requirement and bound (physical forms), with a
     /// relative slack `tolerance`.
     pub fn is_feasible(&self, perf: &Performance, tolerance: f64) -> bool {
-        let x = self.consistent_point(perf);
+        // The consistent point on the stack: this runs millions of times in the grid.
+        let mut x = [0.0; S + 1];
+        x[..DESIGN_VARIABLES].copy_from_slice(&perf.design.to_array());
+        x[U] = perf.velocity;
+        x[S] = perf.puff_time;
+        let x = &x[..self.n()];
         self.constraints
             .iter()
             .filter(|c| c.kind != ConstraintKind::Model)
             .all(|c| {
-                let v = (c.physical)(perf, &x);
+                let v = (c.physical)(perf, x);
                 if c.equality {
                     (v - 1.0).abs() <= tolerance
                 } else {

@@ -629,6 +629,9 @@ pub struct DesignHelmholtzSpec {
     pub crook: bool,
     /// The numerical correction factor c of the velocity-optimal radius (Eq. 33).
     pub correction_factor: f64,
+    /// Other values of c for which the Eq. 33 ratio is also reported (sensitivity).
+    #[serde(default)]
+    pub sensitivity_correction_factors: Vec<f64>,
 }
 
 /// `[design.pareto]`: the two sweeps.

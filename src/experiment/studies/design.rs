@@ -354,6 +354,21 @@ fn helmholtz(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyE
         sig(model_ratio, 4)
     );
 
+    if !h.sensitivity_correction_factors.is_empty() {
+        report_md.push_str(
+            "\nSensitivity of the Eq. 33 ratio to c (the GP ratio itself does not depend on it):\n\n| c | c x ratio | Helmholtz / velocity-optimal |\n|---|---|---|\n",
+        );
+        for &ci in std::iter::once(&c).chain(&h.sensitivity_correction_factors) {
+            let _ = writeln!(
+                report_md,
+                "| {} | {} | {} |",
+                sig(ci, 3),
+                sig(ci * mean_ratio, 4),
+                sig(1.0 / (ci * mean_ratio), 3)
+            );
+        }
+    }
+
     // Figure: radii vs g, and the ratio.
     let scaled: Vec<(f64, &Row)> = geometries
         .iter()
@@ -515,12 +530,24 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             md,
             "\nPuff time at the optimum: quasi-steady 8 nu l V/(pi R_o^4 kT) = {} us, exact slow root of Eq. 17 = {} us \
              (ratio {}; zeta = {}). The quasi-steady form is the one a single GP can use exactly; it over-states the \
-             slow root by {} % here, so with `puff_time = \"quasi_steady\"` the time limit is conservative by that much.",
+             slow root by {} % here (tau/tau_qs = 1/(2 zeta^2 (1 - sqrt(1 - 1/zeta^2))), 1/2 at zeta = 1), so with \
+             `puff_time = \"quasi_steady\"` the time limit is conservative by that much. {}",
             sig(perf.puff_time_quasi_steady * 1e6, 4),
             sig(slow * 1e6, 4),
             sig(slow / perf.puff_time_quasi_steady, 4),
             sig(perf.damping_ratio, 4),
-            sig(100.0 * (perf.puff_time_quasi_steady / slow - 1.0), 3)
+            sig(100.0 * (perf.puff_time_quasi_steady / slow - 1.0), 3),
+            match sol.constraint("response_time") {
+                Some(c) if c.active => "The time limit is active here, so the exact model \
+                    (`puff_time = \"slow_root\"`, a sequence of condensed GPs) would allow a faster design."
+                    .to_string(),
+                Some(c) => format!(
+                    "The time limit is not active (the response time is {} of the bound), so the \
+                     approximation does not move this optimum.",
+                    sig(c.ratio, 3)
+                ),
+                None => String::new(),
+            }
         );
     }
     let mut warnings = vec![];
@@ -585,6 +612,11 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             "-",
         ));
         q.push(Quantity::new(
+            format!("{prefix}.simulated_pressure_jump_ratio"),
+            s.max_pressure_jump / perf.pressure_jump,
+            "-",
+        ));
+        q.push(Quantity::new(
             format!("{prefix}.simulated_min_after_peak_ratio"),
             s.min_velocity_after_peak / s.peak_velocity,
             "-",
@@ -623,10 +655,14 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             md,
             "\n**Simulated check** (coupled model, step of {} V, damping {} N s/m^3, dt = {} ns, {} steps): peak U = {} m/s \
              at t = {} us, {} x the GP's linear estimate {} m/s; smallest U after the peak {} m/s ({} of the peak: {}); \
-             puff duration (step to U = peak/e) {} us against the bound {} us. The estimate is Eq. 26 with the \
-             pressure jump of an instantaneous deflection; the simulated diaphragm takes tau_d to deflect while the \
-             orifice already drains the cavity, so the peak is lower — the paper's caution that the estimate is \
-             linear theory only.",
+             puff duration (step to U = peak/e) {} us against the bound {} us.\n\n\
+             Why the peak is lower than the estimate: the estimate is Eq. 26 with the pressure jump of an \
+             instantaneous deflection (Eq. 29). The simulated cavity pressure peaks at {} Pa, {} of that jump, because \
+             the diaphragm takes tau_d = {} us to deflect while the orifice drains the cavity with the time constant \
+             {} us (tau_d/tau = {}): at flight scale the mode-1 frequency requirement, not the orifice, sets the pace. \
+             This is the paper's caution that the estimates are linear, instantaneous-deflection theory; the ratio is \
+             the correction a designer applies to the GP's velocity, and the response-time requirement (which does \
+             include tau_d) is met with room to spare.",
             sig(s.voltage, 3),
             sig(s.damping, 3),
             sig(s.dt * 1e9, 3),
@@ -639,7 +675,12 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             sig(s.min_velocity_after_peak / s.peak_velocity, 2),
             if inflow { "inflow" } else { "no inflow" },
             s.puff_duration.map_or("—".into(), |t| sig(t * 1e6, 3)),
-            bound.map_or("—".into(), |t| sig(t * 1e6, 3))
+            bound.map_or("—".into(), |t| sig(t * 1e6, 3)),
+            sig(s.max_pressure_jump, 4),
+            sig(s.max_pressure_jump / perf.pressure_jump, 3),
+            sig(perf.diaphragm_response_time * 1e6, 3),
+            sig(perf.puff_time_slow_root * 1e6, 3),
+            sig(perf.diaphragm_response_time / perf.puff_time_slow_root, 3)
         );
         let trace: Vec<[f64; 2]> = s.trace.iter().map(|[t, u]| [t * 1e6, *u]).collect();
         let mut panel = Panel::new(
