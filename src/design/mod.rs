@@ -31,11 +31,11 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum DesignError {
     /// The physical model rejected a value.
-    #[error("{0}")]
+    #[error(transparent)]
     Model(ModelError),
     /// The geometric program has no optimum (infeasible requirements name the
     /// conflicting constraints).
-    #[error("{0}")]
+    #[error(transparent)]
     Program(#[from] GpError),
     /// The slow-root refinement failed.
     #[error("slow-root refinement: {0}")]

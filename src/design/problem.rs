@@ -367,11 +367,11 @@ impl DesignSolution {
 }
 
 fn um(x: f64) -> String {
-    crate::experiment::studies::common::sig(x * 1e6, 4)
+    crate::design::report::sig(x * 1e6, 4)
 }
 
 fn num(x: f64) -> String {
-    crate::experiment::studies::common::sig(x, 4)
+    crate::design::report::sig(x, 4)
 }
 
 impl DesignProblem {

@@ -407,7 +407,13 @@ fn helmholtz(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyE
         Axis::log("scale g (um)"),
         Axis::linear("radius ratio (-)").with_range(1.0, 1.7),
     )
-    .with_series(Series::markers("Clarabel: Eq. 27 / Eq. 20 optimum", ratio_pts(1.0)).with_color(0))
+    .with_series(
+        Series::markers(
+            "Clarabel: velocity-optimal / Helmholtz-limited",
+            ratio_pts(1.0),
+        )
+        .with_color(0),
+    )
     .with_series(
         Series::markers(
             format!("c x Clarabel ratio (c = {})", sig(c, 3)),
