@@ -84,6 +84,10 @@ pub const VARIABLE_NAMES: [&str; DESIGN_VARIABLES] = [
     "diaphragm_thickness",
 ];
 
+/// ζ below 1 by less than this counts as critically damped (an optimum on ζ ≥ 1 meets it
+/// to Clarabel's tolerance, ~1e-9, not exactly).
+pub const OSCILLATION_TOLERANCE: f64 = 1e-6;
+
 /// Relative closeness to the bound at which a constraint counts as active.
 pub const ACTIVE_TOLERANCE: f64 = 1e-4;
 
@@ -819,7 +823,8 @@ impl DesignProblem {
             damping_ratio: zeta,
             puff_time_quasi_steady: tau_qs,
             puff_time_slow_root: tau_slow,
-            oscillating: zeta < 1.0 - theory::CRITICAL_DAMPING_TOLERANCE,
+            // An optimum on ζ ≥ 1 sits there to the solver's tolerance, not exactly.
+            oscillating: zeta < 1.0 - OSCILLATION_TOLERANCE,
             envelope_time: envelope,
             puff_time: puff,
             mode1_frequency_hz: f1,

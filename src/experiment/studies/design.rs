@@ -1018,17 +1018,26 @@ First infeasible point of the {what} sweep ({} {unit}): {msg}.",
             );
         }
     }
-    let u_of = |sols: &[Option<DesignSolution>], i: usize| {
-        sols.get(i).and_then(|s| s.as_ref()).map(|s| s.gp_velocity)
-    };
-    if let (Some(lo), Some(hi)) = (u_of(&front_z, 0), u_of(&front_z, zetas.len() - 1)) {
+    let feasible_z: Vec<(f64, f64)> = zetas
+        .iter()
+        .zip(&front_z)
+        .filter_map(|(z, s)| s.as_ref().map(|s| (*z, s.gp_velocity)))
+        .collect();
+    let cost = feasible_z
+        .first()
+        .map_or(f64::NAN, |first| 1.0 - base_sol.gp_velocity / first.1);
+    if let (Some(first), Some(last)) = (feasible_z.first(), feasible_z.last()) {
         let _ = writeln!(
             md,
-            "\nFrom zeta_min = {} to {} the optimal velocity goes from {} to {} m/s.",
-            sig(zetas[0], 3),
-            sig(zetas[zetas.len() - 1], 3),
-            sig(lo, 4),
-            sig(hi, 4)
+            "\nFrom zeta_min = {} to {} (the feasible range swept) the optimal velocity estimate falls from {} to {} m/s. \
+             Against the most oscillating design swept, the Helmholtz limit of the flight design (zeta_min = {}) costs {} % \
+             of the velocity: the price of a puff without inflow.",
+            sig(first.0, 3),
+            sig(last.0, 3),
+            sig(first.1, 4),
+            sig(last.1, 4),
+            sig(base_z, 3),
+            sig(100.0 * cost, 3)
         );
     }
     let quantities = vec![
@@ -1057,6 +1066,7 @@ First infeasible point of the {what} sweep ({} {unit}): {msg}.",
             slope_z,
             "%/%",
         ),
+        Quantity::new(format!("{prefix}.helmholtz_limit_velocity_cost"), cost, "-"),
     ];
     Ok(StudyOutput {
         figures: vec![figure],
