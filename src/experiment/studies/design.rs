@@ -524,6 +524,17 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
         sig(p.requirements.damping_factor, 3)
     );
     md.push_str(&report::design_markdown(&sol));
+    if p.requirements.back_pressure {
+        let _ = writeln!(
+            md,
+            "\nThe cavity's back pressure on the diaphragm (cavity stiffness / plate stiffness kappa = {}) lowers the \
+             pressure jump, and the estimate, by 1/(1 + kappa) = {} against Eq. 29 with the free deflection; the GP \
+             keeps it exactly (a posynomial). The drive field enters linearly: the estimate scales with it, and so do \
+             both deflection limits.",
+            sig(perf.back_pressure_ratio, 3),
+            sig(1.0 / (1.0 + perf.back_pressure_ratio), 3)
+        );
+    }
     md.push_str("\n**Constraints** (value / bound = 1 on the bound; sensitivity = dual: % more velocity per % relaxation of the bound; lower bounds relax downwards)\n\n");
     md.push_str(&report::constraints_markdown(&sol));
     md.push('\n');
