@@ -84,6 +84,10 @@ pub const VARIABLE_NAMES: [&str; DESIGN_VARIABLES] = [
     "diaphragm_thickness",
 ];
 
+/// ζ below 1 by less than this counts as critically damped (an optimum on ζ ≥ 1 meets it
+/// to Clarabel's tolerance, ~1e-9, not exactly).
+pub const OSCILLATION_TOLERANCE: f64 = 1e-6;
+
 /// Relative closeness to the bound at which a constraint counts as active.
 pub const ACTIVE_TOLERANCE: f64 = 1e-4;
 
@@ -312,6 +316,8 @@ pub struct DesignProblem {
     /// The diaphragm's monomial laws.
     pub laws: PlateLaws,
     constraints: Vec<DesignConstraint>,
+    /// A constraint relaxed to g ≤ e^δ (name, δ): finite-difference checks of duals.
+    relaxation: Option<(String, f64)>,
 }
 
 /// A constraint at the optimum.
@@ -365,11 +371,11 @@ impl DesignSolution {
 }
 
 fn um(x: f64) -> String {
-    crate::experiment::studies::common::sig(x * 1e6, 4)
+    crate::design::report::sig(x * 1e6, 4)
 }
 
 fn num(x: f64) -> String {
-    crate::experiment::studies::common::sig(x, 4)
+    crate::design::report::sig(x, 4)
 }
 
 impl DesignProblem {
@@ -377,13 +383,7 @@ impl DesignProblem {
     pub fn new(requirements: Requirements) -> Result<DesignProblem, DesignError> {
         requirements.template.validate()?;
         let laws = PlateLaws::from_solver(&requirements.template, requirements.diaphragm_nodes)?;
-        let mut p = DesignProblem {
-            requirements,
-            laws,
-            constraints: vec![],
-        };
-        p.constraints = p.build_constraints();
-        Ok(p)
+        Ok(DesignProblem::with_laws(requirements, laws))
     }
 
     /// The problem with plate laws already computed (for sweeps over requirements that
@@ -393,9 +393,17 @@ impl DesignProblem {
             requirements,
             laws,
             constraints: vec![],
+            relaxation: None,
         };
         p.constraints = p.build_constraints();
         p
+    }
+
+    /// The same problem with constraint `name` relaxed from g ≤ 1 to g ≤ e^δ; the change
+    /// of ln(velocity) over δ is what the constraint's dual predicts.
+    pub fn with_relaxation(mut self, name: &str, delta: f64) -> DesignProblem {
+        self.relaxation = Some((name.to_string(), delta));
+        self
     }
 
     /// The constraints (the slow-root model's condensed one at its initial point).
@@ -805,17 +813,18 @@ impl DesignProblem {
         let visc = theory::viscous_peak_velocity(&air, ro, l, dp)?;
         let inv = theory::inviscid_peak_velocity(&air, ro, l, volume, dp)?;
         let velocity = if r.inviscid_cap { visc.min(inv) } else { visc };
-        let device = resized(&r.template, rd, td);
+        let piezo_thickness = self.laws.piezo_thickness_ratio * td;
         Ok(Performance {
             design: *x,
-            piezo_radius: device.piezo.radius,
-            piezo_thickness: device.piezo.thickness,
-            drive_voltage: r.drive_field * device.piezo.thickness,
+            piezo_radius: self.laws.piezo_radius_ratio * rd,
+            piezo_thickness,
+            drive_voltage: r.drive_field * piezo_thickness,
             cavity_volume: volume,
             damping_ratio: zeta,
             puff_time_quasi_steady: tau_qs,
             puff_time_slow_root: tau_slow,
-            oscillating: zeta < 1.0 - theory::CRITICAL_DAMPING_TOLERANCE,
+            // An optimum on ζ ≥ 1 sits there to the solver's tolerance, not exactly.
+            oscillating: zeta < 1.0 - OSCILLATION_TOLERANCE,
             envelope_time: envelope,
             puff_time: puff,
             mode1_frequency_hz: f1,
@@ -852,12 +861,17 @@ impl DesignProblem {
     /// Whether a design meets every requirement and bound (physical forms), with a
     /// relative slack `tolerance`.
     pub fn is_feasible(&self, perf: &Performance, tolerance: f64) -> bool {
-        let x = self.consistent_point(perf);
+        // The consistent point on the stack: this runs millions of times in the grid.
+        let mut x = [0.0; S + 1];
+        x[..DESIGN_VARIABLES].copy_from_slice(&perf.design.to_array());
+        x[U] = perf.velocity;
+        x[S] = perf.puff_time;
+        let x = &x[..self.n()];
         self.constraints
             .iter()
             .filter(|c| c.kind != ConstraintKind::Model)
             .all(|c| {
-                let v = (c.physical)(perf, &x);
+                let v = (c.physical)(perf, x);
                 if c.equality {
                     (v - 1.0).abs() <= tolerance
                 } else {
@@ -878,10 +892,15 @@ impl DesignProblem {
             if skip.contains(&c.name.as_str()) {
                 continue;
             }
-            let lhs = match (c.name.as_str(), condense_at) {
+            let mut lhs = match (c.name.as_str(), condense_at) {
                 ("puff_time_slow_root", Some(x)) => self.condensed_slow_root(x),
                 _ => c.gp.clone(),
             };
+            if let Some((name, delta)) = &self.relaxation
+                && *name == c.name
+            {
+                lhs = lhs.times(&self.mono((-delta).exp(), &[]));
+            }
             if c.equality {
                 gp.equal_one(&c.name, &c.label, lhs.terms[0].clone());
             } else {

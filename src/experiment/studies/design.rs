@@ -354,6 +354,21 @@ fn helmholtz(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyE
         sig(model_ratio, 4)
     );
 
+    if !h.sensitivity_correction_factors.is_empty() {
+        report_md.push_str(
+            "\nSensitivity of the Eq. 33 ratio to c (the GP ratio itself does not depend on it):\n\n| c | c x ratio | Helmholtz / velocity-optimal |\n|---|---|---|\n",
+        );
+        for &ci in std::iter::once(&c).chain(&h.sensitivity_correction_factors) {
+            let _ = writeln!(
+                report_md,
+                "| {} | {} | {} |",
+                sig(ci, 3),
+                sig(ci * mean_ratio, 4),
+                sig(1.0 / (ci * mean_ratio), 3)
+            );
+        }
+    }
+
     // Figure: radii vs g, and the ratio.
     let scaled: Vec<(f64, &Row)> = geometries
         .iter()
@@ -392,7 +407,13 @@ fn helmholtz(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyE
         Axis::log("scale g (um)"),
         Axis::linear("radius ratio (-)").with_range(1.0, 1.7),
     )
-    .with_series(Series::markers("Clarabel: Eq. 27 / Eq. 20 optimum", ratio_pts(1.0)).with_color(0))
+    .with_series(
+        Series::markers(
+            "Clarabel: velocity-optimal / Helmholtz-limited",
+            ratio_pts(1.0),
+        )
+        .with_color(0),
+    )
     .with_series(
         Series::markers(
             format!("c x Clarabel ratio (c = {})", sig(c, 3)),
@@ -503,6 +524,17 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
         sig(p.requirements.damping_factor, 3)
     );
     md.push_str(&report::design_markdown(&sol));
+    if p.requirements.back_pressure {
+        let _ = writeln!(
+            md,
+            "\nThe cavity's back pressure on the diaphragm (cavity stiffness / plate stiffness kappa = {}) lowers the \
+             pressure jump, and the estimate, by 1/(1 + kappa) = {} against Eq. 29 with the free deflection; the GP \
+             keeps it exactly (a posynomial). The drive field enters linearly: the estimate scales with it, and so do \
+             both deflection limits.",
+            sig(perf.back_pressure_ratio, 3),
+            sig(1.0 / (1.0 + perf.back_pressure_ratio), 3)
+        );
+    }
     md.push_str("\n**Constraints** (value / bound = 1 on the bound; sensitivity = dual: % more velocity per % relaxation of the bound; lower bounds relax downwards)\n\n");
     md.push_str(&report::constraints_markdown(&sol));
     md.push('\n');
@@ -515,12 +547,24 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             md,
             "\nPuff time at the optimum: quasi-steady 8 nu l V/(pi R_o^4 kT) = {} us, exact slow root of Eq. 17 = {} us \
              (ratio {}; zeta = {}). The quasi-steady form is the one a single GP can use exactly; it over-states the \
-             slow root by {} % here, so with `puff_time = \"quasi_steady\"` the time limit is conservative by that much.",
+             slow root by {} % here (tau/tau_qs = 1/(2 zeta^2 (1 - sqrt(1 - 1/zeta^2))), 1/2 at zeta = 1), so with \
+             `puff_time = \"quasi_steady\"` the time limit is conservative by that much. {}",
             sig(perf.puff_time_quasi_steady * 1e6, 4),
             sig(slow * 1e6, 4),
             sig(slow / perf.puff_time_quasi_steady, 4),
             sig(perf.damping_ratio, 4),
-            sig(100.0 * (perf.puff_time_quasi_steady / slow - 1.0), 3)
+            sig(100.0 * (perf.puff_time_quasi_steady / slow - 1.0), 3),
+            match sol.constraint("response_time") {
+                Some(c) if c.active => "The time limit is active here, so the exact model \
+                    (`puff_time = \"slow_root\"`, a sequence of condensed GPs) would allow a faster design."
+                    .to_string(),
+                Some(c) => format!(
+                    "The time limit is not active (the response time is {} of the bound), so the \
+                     approximation does not move this optimum.",
+                    sig(c.ratio, 3)
+                ),
+                None => String::new(),
+            }
         );
     }
     let mut warnings = vec![];
@@ -585,6 +629,11 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             "-",
         ));
         q.push(Quantity::new(
+            format!("{prefix}.simulated_pressure_jump_ratio"),
+            s.max_pressure_jump / perf.pressure_jump,
+            "-",
+        ));
+        q.push(Quantity::new(
             format!("{prefix}.simulated_min_after_peak_ratio"),
             s.min_velocity_after_peak / s.peak_velocity,
             "-",
@@ -623,10 +672,14 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             md,
             "\n**Simulated check** (coupled model, step of {} V, damping {} N s/m^3, dt = {} ns, {} steps): peak U = {} m/s \
              at t = {} us, {} x the GP's linear estimate {} m/s; smallest U after the peak {} m/s ({} of the peak: {}); \
-             puff duration (step to U = peak/e) {} us against the bound {} us. The estimate is Eq. 26 with the \
-             pressure jump of an instantaneous deflection; the simulated diaphragm takes tau_d to deflect while the \
-             orifice already drains the cavity, so the peak is lower — the paper's caution that the estimate is \
-             linear theory only.",
+             puff duration (step to U = peak/e) {} us against the bound {} us.\n\n\
+             Why the peak is lower than the estimate: the estimate is Eq. 26 with the pressure jump of an \
+             instantaneous deflection (Eq. 29). The simulated cavity pressure peaks at {} Pa, {} of that jump, because \
+             the diaphragm takes tau_d = {} us to deflect while the orifice drains the cavity with the time constant \
+             {} us (tau_d/tau = {}): at flight scale the mode-1 frequency requirement, not the orifice, sets the pace. \
+             This is the paper's caution that the estimates are linear, instantaneous-deflection theory; the ratio is \
+             the correction a designer applies to the GP's velocity, and the response-time requirement (which does \
+             include tau_d) is met with room to spare.",
             sig(s.voltage, 3),
             sig(s.damping, 3),
             sig(s.dt * 1e9, 3),
@@ -639,7 +692,12 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             sig(s.min_velocity_after_peak / s.peak_velocity, 2),
             if inflow { "inflow" } else { "no inflow" },
             s.puff_duration.map_or("—".into(), |t| sig(t * 1e6, 3)),
-            bound.map_or("—".into(), |t| sig(t * 1e6, 3))
+            bound.map_or("—".into(), |t| sig(t * 1e6, 3)),
+            sig(s.max_pressure_jump, 4),
+            sig(s.max_pressure_jump / perf.pressure_jump, 3),
+            sig(perf.diaphragm_response_time * 1e6, 3),
+            sig(perf.puff_time_slow_root * 1e6, 3),
+            sig(perf.diaphragm_response_time / perf.puff_time_slow_root, 3)
         );
         let trace: Vec<[f64; 2]> = s.trace.iter().map(|[t, u]| [t * 1e6, *u]).collect();
         let mut panel = Panel::new(
@@ -971,17 +1029,26 @@ First infeasible point of the {what} sweep ({} {unit}): {msg}.",
             );
         }
     }
-    let u_of = |sols: &[Option<DesignSolution>], i: usize| {
-        sols.get(i).and_then(|s| s.as_ref()).map(|s| s.gp_velocity)
-    };
-    if let (Some(lo), Some(hi)) = (u_of(&front_z, 0), u_of(&front_z, zetas.len() - 1)) {
+    let feasible_z: Vec<(f64, f64)> = zetas
+        .iter()
+        .zip(&front_z)
+        .filter_map(|(z, s)| s.as_ref().map(|s| (*z, s.gp_velocity)))
+        .collect();
+    let cost = feasible_z
+        .first()
+        .map_or(f64::NAN, |first| 1.0 - base_sol.gp_velocity / first.1);
+    if let (Some(first), Some(last)) = (feasible_z.first(), feasible_z.last()) {
         let _ = writeln!(
             md,
-            "\nFrom zeta_min = {} to {} the optimal velocity goes from {} to {} m/s.",
-            sig(zetas[0], 3),
-            sig(zetas[zetas.len() - 1], 3),
-            sig(lo, 4),
-            sig(hi, 4)
+            "\nFrom zeta_min = {} to {} (the feasible range swept) the optimal velocity estimate falls from {} to {} m/s. \
+             Against the most oscillating design swept, the Helmholtz limit of the flight design (zeta_min = {}) costs {} % \
+             of the velocity: the price of a puff without inflow.",
+            sig(first.0, 3),
+            sig(last.0, 3),
+            sig(first.1, 4),
+            sig(last.1, 4),
+            sig(base_z, 3),
+            sig(100.0 * cost, 3)
         );
     }
     let quantities = vec![
@@ -1010,6 +1077,7 @@ First infeasible point of the {what} sweep ({} {unit}): {msg}.",
             slope_z,
             "%/%",
         ),
+        Quantity::new(format!("{prefix}.helmholtz_limit_velocity_cost"), cost, "-"),
     ];
     Ok(StudyOutput {
         figures: vec![figure],
