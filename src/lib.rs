@@ -21,7 +21,6 @@ pub mod model;
 pub mod output;
 pub mod pipeline;
 pub mod plot;
-#[cfg(feature = "rerun")]
 pub mod record;
 pub mod theory;
 #[cfg(feature = "viewer")]

@@ -31,6 +31,20 @@ struct Args {
     /// List the studies and exit.
     #[arg(long)]
     list: bool,
+    /// Stream every study to a rerun viewer: the one listening on the default port, or
+    /// a new one spawned from the `rerun` executable on PATH.
+    #[cfg(feature = "rerun")]
+    #[arg(long)]
+    rerun: bool,
+    /// Stream to the rerun viewer at this URL instead (e.g.
+    /// `rerun+http://127.0.0.1:9876/proxy`).
+    #[cfg(feature = "rerun")]
+    #[arg(long, value_name = "URL")]
+    rerun_url: Option<String>,
+    /// Write the rerun recording to this `.rrd` file (no viewer needed).
+    #[cfg(feature = "rerun")]
+    #[arg(long, value_name = "FILE")]
+    save_rrd: Option<PathBuf>,
 }
 
 /// Set by Ctrl-C / SIGTERM / SIGHUP: studies stop at their next point, finished
@@ -142,6 +156,9 @@ fn run() -> Result<ExitCode> {
         );
     }
 
+    #[cfg(feature = "rerun")]
+    let (mut recorder, mut rerun_failure) = recording::open(&args);
+
     let bars = MultiProgress::new();
     let style =
         ProgressStyle::with_template("{prefix:>16} [{bar:30}] {pos:>4}/{len:4} {elapsed:>4} {msg}")
@@ -175,6 +192,9 @@ fn run() -> Result<ExitCode> {
             (i, outcome, elapsed)
         })
         .collect();
+    // The recording's representative runs, in parallel too (they are independent).
+    #[cfg(feature = "rerun")]
+    let traces = recording::traces(recorder.is_some(), &experiments, &outcomes);
 
     let mut results = ResultsFile::new(format!("microjet {} reproduce", env!("CARGO_PKG_VERSION")));
     let mut failures: Vec<(String, String)> = vec![];
@@ -184,6 +204,21 @@ fn run() -> Result<ExitCode> {
         let exp = &experiments[i];
         let f = &exp.file;
         timings.push_str(&format!("| {} | {elapsed:.2} |\n", f.id));
+        #[cfg(feature = "rerun")]
+        if let Some(rec) = recorder.as_mut() {
+            let trace = traces.get(&i).and_then(|t| t.as_ref().ok());
+            if let Some(Err(e)) = traces.get(&i) {
+                eprintln!("warning: {}: no representative run for rerun: {e}", f.id);
+            }
+            let logged = match &outcome {
+                Outcome::Done(out) => rec.record_study(exp, out, trace).map(|_| ()),
+                Outcome::Failed(message) => rec.record_failure(exp, message),
+                Outcome::Interrupted => rec.record_failure(exp, "interrupted before it finished"),
+            };
+            if let Err(e) = logged {
+                rerun_failure.get_or_insert(format!("recording {}: {e}", f.id));
+            }
+        }
         match outcome {
             Outcome::Done(out) => {
                 for w in &out.warnings {
@@ -235,6 +270,12 @@ fn run() -> Result<ExitCode> {
     let wall = started.elapsed().as_secs_f64();
     timings.push_str(&format!("| **whole run (wall)** | {wall:.2} |\n"));
     pipeline::write_report(&args.out, &merged, &timings).context("writing REPORT.md")?;
+    #[cfg(feature = "rerun")]
+    if let Some(rec) = recorder.take()
+        && let Err(e) = recording::finish(rec, &merged)
+    {
+        rerun_failure.get_or_insert(e.to_string());
+    }
     println!("\n{}", merged.table_text());
     println!(
         "wrote {} ({} studies, {:.2} s wall)",
@@ -242,6 +283,19 @@ fn run() -> Result<ExitCode> {
         experiments.len(),
         wall
     );
+    #[cfg(feature = "rerun")]
+    let rerun_failed = match rerun_failure {
+        Some(message) => {
+            eprintln!(
+                "error: rerun: {message}\n(the studies ran and {} is written; only the recording failed)",
+                args.out.display()
+            );
+            true
+        }
+        None => false,
+    };
+    #[cfg(not(feature = "rerun"))]
+    let rerun_failed = false;
     if !interrupted.is_empty() {
         eprintln!(
             "interrupted: {} did not finish; their previous results are kept, marked stale",
@@ -276,8 +330,77 @@ fn run() -> Result<ExitCode> {
             eprintln!("  {id}: {message}");
         }
     }
-    if load_failures > 0 || !failures.is_empty() {
+    if load_failures > 0 || !failures.is_empty() || rerun_failed {
         return Ok(ExitCode::FAILURE);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The `--rerun` / `--save-rrd` recording: opened before the studies run, so that a
+/// missing viewer is reported at once, and fed after they finish.
+#[cfg(feature = "rerun")]
+mod recording {
+    use super::{Args, Outcome};
+    use microjet::experiment::Experiment;
+    use microjet::output::ResultsFile;
+    use microjet::record::{RecordError, Recorder, Trace, TraceSettings, trace};
+    use rayon::prelude::*;
+    use std::collections::HashMap;
+
+    /// The recorder the arguments ask for, and why there is none when that failed.
+    /// Without a viewer the studies still run and write their files.
+    pub fn open(args: &Args) -> (Option<Recorder>, Option<String>) {
+        let opened = if let Some(path) = &args.save_rrd {
+            Recorder::save(path).inspect(|_| eprintln!("recording to {}", path.display()))
+        } else if let Some(url) = &args.rerun_url {
+            Recorder::connect(url)
+        } else if args.rerun {
+            Recorder::spawn()
+        } else {
+            return (None, None);
+        };
+        match opened {
+            Ok(r) => (Some(r), None),
+            Err(e) => {
+                eprintln!(
+                    "error: rerun: {e}\nThe studies run anyway; their files are written as usual.\n"
+                );
+                let short = match e {
+                    RecordError::ViewerNotFound(_) => {
+                        "no rerun viewer (install hint above)".to_string()
+                    }
+                    other => other.to_string(),
+                };
+                (None, Some(short))
+            }
+        }
+    }
+
+    /// Representative runs of the studies that finished, by study index.
+    pub fn traces(
+        wanted: bool,
+        experiments: &[Experiment],
+        outcomes: &[(usize, Outcome, f64)],
+    ) -> HashMap<usize, Result<Trace, String>> {
+        if !wanted {
+            return HashMap::new();
+        }
+        let settings = TraceSettings::default();
+        outcomes
+            .par_iter()
+            .filter(|(_, o, _)| matches!(o, Outcome::Done(_)))
+            .map(|(i, _, _)| {
+                (
+                    *i,
+                    trace::record(&experiments[*i], &settings).map_err(|e| e.to_string()),
+                )
+            })
+            .collect()
+    }
+
+    /// Adds the summary table, sends the layout and flushes.
+    pub fn finish(mut rec: Recorder, results: &ResultsFile) -> Result<(), RecordError> {
+        rec.record_summary(results)?;
+        rec.finish()
+    }
 }

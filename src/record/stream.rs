@@ -25,8 +25,8 @@ use crate::experiment::{Experiment, StudyOutput};
 use crate::figure::{Figure, MARKER_COLOR, Marker, Panel, SeriesStyle, palette_color};
 use crate::output::results::{Quantity, ResultsFile};
 use rerun::blueprint::{
-    BarChartView, Blueprint, BlueprintActivation, ContainerLike, Grid, Tabs, TextDocumentView,
-    TimePanel, TimeSeriesView, Vertical,
+    BarChartView, Blueprint, BlueprintActivation, ContainerLike, Grid, Horizontal, Tabs,
+    TextDocumentView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::components::MarkerShape;
 use rerun::{
@@ -120,8 +120,8 @@ pub fn viewer_listening() -> bool {
 struct StudyLayout {
     id: String,
     title: String,
-    /// (view title, origin entity path).
-    panels: Vec<(String, String)>,
+    /// (view title, origin entity path, timeline).
+    panels: Vec<(String, String, String)>,
     simulation: bool,
     orifice: bool,
 }
@@ -303,17 +303,19 @@ impl Recorder {
             }
             let origin = format!("{base}/{name}");
             let axis = PanelAxis::of(panel);
-            let mut title = if panel.title.trim().is_empty() {
+            let what = if panel.title.trim().is_empty() {
                 format!("{} vs {}", panel.y.label, panel.x.label)
             } else {
                 format!("{}: {} vs {}", panel.title, panel.y.label, panel.x.label)
             };
-            if let PanelAxis::Sweep(t) = &axis {
-                let _ = write!(title, " (timeline \"{}\")", t.name);
-            }
+            // Titles are cut to the view's width: the timeline to pick goes first.
+            let (title, timeline) = match &axis {
+                PanelAxis::Sweep(t) => (format!("[timeline: {}] {what}", t.name), t.name.clone()),
+                PanelAxis::Time(_) => (what, TIME_TIMELINE.to_string()),
+            };
             layout
                 .panels
-                .push((format!("{}: {title}", layout.id), origin.clone()));
+                .push((format!("{}: {title}", layout.id), origin.clone(), timeline));
             self.record_panel(&origin, panel, &axis, counts)?;
         }
         Ok(())
@@ -521,7 +523,7 @@ impl Recorder {
                 |s, _| s.mean_deflection * 1e6,
                 4,
             ),
-            ("drive_voltage", "V drive voltage (V)", |s, _| s.voltage, 6),
+            ("drive_voltage", "V drive voltage (V)", |s, _| s.voltage, 5),
         ];
         if coupled {
             signals.insert(
@@ -617,25 +619,65 @@ impl Recorder {
             .map_err(|e| RecordError::Flush(e.to_string()))
     }
 
+    /// The timeline the viewer opens on: the first figure panel's, since the study's
+    /// own figure matters more than the representative run (which is on `time`).
+    fn first_timeline(&self) -> String {
+        self.layouts
+            .iter()
+            .flat_map(|l| l.panels.iter())
+            .map(|(_, _, t)| t.clone())
+            .next()
+            .unwrap_or_else(|| TIME_TIMELINE.to_string())
+    }
+
     fn blueprint(&self) -> Blueprint {
         let mut tabs: Vec<ContainerLike> = vec![];
         for l in &self.layouts {
-            let mut plots: Vec<ContainerLike> = l
+            let figure: Vec<ContainerLike> = l
                 .panels
                 .iter()
-                .map(|(title, origin)| {
+                .map(|(title, origin, _)| {
                     TimeSeriesView::new(title.clone())
                         .with_origin(origin.as_str())
                         .into()
                 })
                 .collect();
+            let mut plots: Vec<ContainerLike> = vec![];
             if l.simulation {
                 let base = format!("{}/simulation", l.id);
-                plots.push(
-                    TimeSeriesView::new(format!("{}: representative run vs time", l.id))
+                // One view per unit, so that no axis mixes µm with volts or pascals.
+                let mut signals = vec![
+                    (
+                        "deflection w(0), w̄ (µm)",
+                        vec!["centre_deflection", "mean_deflection"],
+                    ),
+                    ("drive voltage V (V)", vec!["drive_voltage"]),
+                ];
+                if l.orifice {
+                    signals.insert(0, ("jet velocity Ū (m/s)", vec!["jet_velocity"]));
+                    signals.insert(
+                        1,
+                        (
+                            "cavity gauge pressure P_c − P_a (Pa)",
+                            vec!["cavity_pressure"],
+                        ),
+                    );
+                }
+                for (what, leaves) in signals {
+                    let contents: Vec<String> = leaves
+                        .iter()
+                        .map(|leaf| format!("+ /{base}/{leaf}"))
+                        .collect();
+                    plots.push(
+                        TimeSeriesView::new(format!(
+                            "{}: representative run, {what} vs time",
+                            l.id
+                        ))
                         .with_origin(base.as_str())
+                        .with_contents(contents)
                         .into(),
-                );
+                    );
+                }
                 plots.push(
                     BarChartView::new(format!("{}: diaphragm deflection w (µm) vs r (mm)", l.id))
                         .with_origin(format!("{base}/diaphragm_profile").as_str())
@@ -667,13 +709,22 @@ impl Recorder {
                         .into(),
                 );
             }
+            // The figure on top and largest, the representative run below, text last.
             let mut column: Vec<ContainerLike> = vec![];
-            if !plots.is_empty() {
-                column.push(Grid::new(plots).into());
+            let mut shares = vec![];
+            if !figure.is_empty() {
+                column.push(Grid::new(figure).into());
+                shares.push(3.0);
             }
-            column.push(Grid::new(texts).into());
+            if !plots.is_empty() {
+                column.push(Horizontal::new(plots).into());
+                shares.push(2.0);
+            }
+            column.push(Horizontal::new(texts).into());
+            shares.push(2.0);
             tabs.push(
                 Vertical::new(column)
+                    .with_row_shares(shares)
                     .with_name(format!("{}: {}", l.id, l.title))
                     .into(),
             );
@@ -684,7 +735,7 @@ impl Recorder {
                 .into(),
         );
         Blueprint::new(Tabs::new(tabs))
-            .with_time_panel(TimePanel::new().with_timeline(TIME_TIMELINE))
+            .with_time_panel(TimePanel::new().with_timeline(self.first_timeline()))
     }
 }
 
@@ -717,8 +768,15 @@ fn serialization(e: rerun::SerializationError) -> RecordError {
     RecordError::Stream(e.into())
 }
 
+/// A figure colour for rerun's dark background: near-black (the reference grey, the
+/// palette's black) becomes light grey, everything else is kept.
 fn rgb([r, g, b]: [u8; 3]) -> Color {
-    Color::from_rgb(r, g, b)
+    let luma = 0.299 * r as f64 + 0.587 * g as f64 + 0.114 * b as f64;
+    if luma < 80.0 {
+        Color::from_rgb(200, 200, 200)
+    } else {
+        Color::from_rgb(r, g, b)
+    }
 }
 
 /// The study's numbers as a Markdown table.
@@ -739,9 +797,9 @@ fn headline_table(quantities: &[Quantity]) -> String {
         };
         let _ = writeln!(
             md,
-            "| `{}` | {:.6} | {} | {paper} | {tol} | {verdict} | {} |",
+            "| `{}` | {} | {} | {paper} | {tol} | {verdict} | {} |",
             q.id,
-            q.value,
+            crate::experiment::studies::common::sig(q.value, 6),
             q.unit,
             q.paper_note.replace('|', "\\|")
         );

@@ -37,7 +37,10 @@ pub fn format_value(v: f64) -> String {
         return format!("{v}");
     }
     let a = v.abs();
-    if v == 0.0 || (1e-3..1e6).contains(&a) {
+    if v == 0.0 {
+        return "0".into();
+    }
+    if (1e-3..1e6).contains(&a) {
         let digits = (4 - a.log10().floor() as i32).max(0) as usize;
         let s = format!("{v:.digits$}");
         if s.contains('.') {

@@ -23,7 +23,7 @@ pub fn fig2_text(diaphragm_nodes: usize, points: usize) -> String {
     toml::to_string(&exp.file).expect("serialise")
 }
 
-/// A hand-made study of kind `step_response` (its module may be a placeholder).
+/// A hand-made study of kind `step_response` (its results are made by hand, not by running it).
 pub const HAND_TOML: &str = r#"
 id = "hand"
 title = "Hand-made step study"
@@ -42,6 +42,11 @@ field_v_per_um = 0.2
 [step_response]
 orifice_radii_um = [3.8, 9.8]
 duration_us = 40.0
+puff_time_constants = 5.0
+helmholtz_periods = 4.0
+criterion = 1e-5
+puff_level = 0.5
+max_points = 2000
 
 [[reference]]
 id = "hand.peak_velocity_m_per_s"
