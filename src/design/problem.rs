@@ -545,7 +545,7 @@ impl DesignProblem {
         if let Some(d) = r.max_orifice_diameter {
             push(
                 "orifice_diameter",
-                format!("orifice diameter 2R_o <= {} um", um(d)),
+                format!("orifice diameter 2R_o <= {} µm", um(d)),
                 Requirement,
                 self.mono(2.0 / d, &[(RO, 1.0)]).into(),
                 true,
@@ -555,7 +555,7 @@ impl DesignProblem {
         if let Some(d) = r.max_diaphragm_diameter {
             push(
                 "diaphragm_diameter",
-                format!("diaphragm diameter 2R_d <= array pitch {} um", um(d)),
+                format!("diaphragm diameter 2R_d <= array pitch {} µm", um(d)),
                 Requirement,
                 self.mono(2.0 / d, &[(RD, 1.0)]).into(),
                 true,
@@ -601,7 +601,7 @@ impl DesignProblem {
                     push(
                         "response_time",
                         format!(
-                            "puff time (quasi-steady, 8 nu l V/(pi R_o^4 kT)) + diaphragm time <= {} us",
+                            "puff time (quasi-steady, 8 nu l V/(pi R_o^4 kT)) + diaphragm time <= {} µs",
                             num(t * 1e6)
                         ),
                         Requirement,
@@ -620,7 +620,7 @@ impl DesignProblem {
                     push(
                         "response_time_envelope",
                         format!(
-                            "oscillation envelope 1/lambda + diaphragm time <= {} us",
+                            "oscillation envelope 1/lambda + diaphragm time <= {} µs",
                             num(t * 1e6)
                         ),
                         Requirement,
@@ -633,7 +633,7 @@ impl DesignProblem {
                     push(
                         "response_time",
                         format!(
-                            "puff time (slow root of Eq. 17) + diaphragm time <= {} us",
+                            "puff time (slow root of Eq. 17) + diaphragm time <= {} µs",
                             num(t * 1e6)
                         ),
                         Requirement,
@@ -724,7 +724,7 @@ impl DesignProblem {
             if let Some(v) = r.fixed[i] {
                 fixed.push(DesignConstraint {
                     name: format!("{name}_fixed"),
-                    label: format!("{name} = {} um (fixed)", um(v)),
+                    label: format!("{name} = {} µm (fixed)", um(v)),
                     kind: Bound,
                     gp: self.mono(1.0 / v, &[(i, 1.0)]).into(),
                     equality: true,
@@ -736,7 +736,7 @@ impl DesignProblem {
             if let Some(lo) = r.bounds.lower[i] {
                 push(
                     &format!("{name}_min"),
-                    format!("fabrication: {name} >= {} um", um(lo)),
+                    format!("fabrication: {name} >= {} µm", um(lo)),
                     Bound,
                     self.mono(lo, &[(i, -1.0)]).into(),
                     true,
@@ -746,7 +746,7 @@ impl DesignProblem {
             if let Some(hi) = r.bounds.upper[i] {
                 push(
                     &format!("{name}_max"),
-                    format!("fabrication: {name} <= {} um", um(hi)),
+                    format!("fabrication: {name} <= {} µm", um(hi)),
                     Bound,
                     self.mono(1.0 / hi, &[(i, 1.0)]).into(),
                     true,

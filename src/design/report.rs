@@ -27,17 +27,17 @@ pub fn design_rows(sol: &DesignSolution) -> Vec<(String, String, &'static str)> 
     let p = &sol.performance;
     let u = |x: f64| sig(x * 1e6, 4);
     let mut rows = vec![
-        ("orifice radius R_o".to_string(), u(d.orifice_radius), "um"),
-        ("orifice length l".into(), u(d.orifice_length), "um"),
-        ("cavity height H".into(), u(d.cavity_height), "um"),
-        ("diaphragm radius R_d".into(), u(d.diaphragm_radius), "um"),
+        ("orifice radius R_o".to_string(), u(d.orifice_radius), "µm"),
+        ("orifice length l".into(), u(d.orifice_length), "µm"),
+        ("cavity height H".into(), u(d.cavity_height), "µm"),
+        ("diaphragm radius R_d".into(), u(d.diaphragm_radius), "µm"),
         (
             "diaphragm thickness t_d".into(),
             u(d.diaphragm_thickness),
-            "um",
+            "µm",
         ),
-        ("PZT radius R_p".into(), u(p.piezo_radius), "um"),
-        ("PZT thickness t_p".into(), u(p.piezo_thickness), "um"),
+        ("PZT radius R_p".into(), u(p.piezo_radius), "µm"),
+        ("PZT thickness t_p".into(), u(p.piezo_thickness), "µm"),
         ("drive step E t_p".into(), sig(p.drive_voltage, 4), "V"),
         (
             "velocity estimate U (GP)".into(),
@@ -82,17 +82,17 @@ pub fn design_rows(sol: &DesignSolution) -> Vec<(String, String, &'static str)> 
         (
             "Eq. 20 threshold radius".into(),
             u(p.helmholtz_radius),
-            "um",
+            "µm",
         ),
         (
             "Eq. 27 velocity-optimal radius".into(),
             u(p.velocity_optimal_radius),
-            "um",
+            "µm",
         ),
         (
             "puff time, quasi-steady 8 nu l V/(pi R_o^4 kT)".into(),
             sig(p.puff_time_quasi_steady * 1e6, 4),
-            "us",
+            "µs",
         ),
         (
             if p.oscillating {
@@ -101,17 +101,17 @@ pub fn design_rows(sol: &DesignSolution) -> Vec<(String, String, &'static str)> 
                 "puff time, slow root of Eq. 17".into()
             },
             sig(p.puff_time_slow_root * 1e6, 4),
-            "us",
+            "µs",
         ),
         (
             "diaphragm response time k_d/omega_1".into(),
             sig(p.diaphragm_response_time * 1e6, 4),
-            "us",
+            "µs",
         ),
         (
             "response time (model)".into(),
             sig(p.response_time * 1e6, 4),
-            "us",
+            "µs",
         ),
         (
             "mode-1 frequency".into(),

@@ -39,7 +39,9 @@ pub fn time_axis_scale(label: &str) -> Option<f64> {
 }
 
 /// SI prefixes by power of ten, for renaming a unit after scaling its values.
-const PREFIXES: [(i32, &str); 9] = [
+const PREFIXES: [(i32, &str); 11] = [
+    (-18, "a"),
+    (-15, "f"),
     (-12, "p"),
     (-9, "n"),
     (-6, "µ"),
@@ -140,13 +142,16 @@ pub struct SweepTimeline {
 
 impl SweepTimeline {
     /// The timeline of an axis labelled `label` whose values are `xs`: the smallest
-    /// power of ten, in steps of 3 (one SI prefix), at which the values are integers or
-    /// neighbouring distinct values lie at least 10 units apart, so rounding moves no
-    /// point by more than 5 % of the spacing.
+    /// power of ten, in steps of 3 (one SI prefix), at which the values are integers,
+    /// or neighbouring distinct values lie at least 10 units apart (rounding moves no
+    /// point by more than 5 % of the spacing), or every value is at least 1000 units
+    /// (rounding moves no point by more than 0.05 % of itself: the resolution a log
+    /// axis needs). Values within 1e-6 of each other (relative) count as one: the same
+    /// sweep point computed along two paths must not force a finer unit.
     pub fn for_axis(label: &str, xs: &[f64]) -> SweepTimeline {
         let mut sorted: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
         sorted.sort_by(f64::total_cmp);
-        sorted.dedup();
+        sorted.dedup_by(|a, b| (*a - *b).abs() <= 1e-6 * a.abs().max(b.abs()));
         let min_gap = sorted
             .windows(2)
             .map(|w| w[1] - w[0])
@@ -162,7 +167,10 @@ impl SweepTimeline {
             let integral = sorted
                 .iter()
                 .all(|x| ((x * scale) - (x * scale).round()).abs() <= 1e-9 * (x * scale).abs());
-            let resolved = !min_gap.is_finite() || min_gap * scale >= 10.0;
+            let smallest = sorted.iter().fold(f64::INFINITY, |m, x| m.min(x.abs()));
+            let resolved = !min_gap.is_finite()
+                || min_gap * scale >= 10.0
+                || (smallest > 0.0 && smallest * scale >= 1e3);
             // Stop before the integers overflow what a timeline holds comfortably.
             if integral || resolved || largest * scale * 1e3 > i64::MAX as f64 {
                 break;
@@ -225,5 +233,18 @@ mod tests {
         let t = SweepTimeline::for_axis("R_o / R_opt", &[0.5, 0.75, 1.0]);
         assert_eq!(t.name, "R_o / R_opt (×10^3)");
         assert_eq!(t.tick(0.75), 750);
+    }
+
+    #[test]
+    fn log_spaced_sweeps_and_near_duplicates_keep_a_readable_unit() {
+        // 42 log-spaced scales from 1 to 625 µm plus the same end points computed twice.
+        let mut g: Vec<f64> = (0..42).map(|i| 625f64.powf(i as f64 / 41.0)).collect();
+        g.push(625.0 * (1.0 + 1e-12));
+        g.push(1.0 - 1e-13);
+        let t = SweepTimeline::for_axis("scale g (µm)", &g);
+        assert_eq!(t.name, "scale g (nm)");
+        assert_eq!(t.tick(15.625), 15_625);
+        let t = SweepTimeline::for_axis("radius (µm)", &[1e-7, 2e-7]);
+        assert_eq!(t.name, "radius (fm)");
     }
 }

@@ -65,10 +65,14 @@ fn log_grid(input: GridInput) -> Vec<GridMark> {
     let mut marks = vec![];
     let mut d = (lo / step).floor() * step;
     while d <= hi + step {
-        marks.push(GridMark {
-            value: d,
-            step_size: step,
-        });
+        // Only marks inside the view: egui_plot draws the label of any mark it is
+        // given, even one beyond the axis, where it lands on a neighbouring panel.
+        if d >= lo - 1e-9 && d <= hi + 1e-9 {
+            marks.push(GridMark {
+                value: d,
+                step_size: step,
+            });
+        }
         if span <= 3.0 {
             for k in 2..10 {
                 let v = d + (k as f64).log10();
@@ -115,15 +119,21 @@ pub fn figure_ui(ui: &mut Ui, fig: &Figure, id_salt: &str) {
             for c in 0..cols {
                 let i = r * cols + c;
                 if let Some(panel) = fig.panels.get(i) {
-                    ui.allocate_ui(egui::vec2(width, height), |ui| {
-                        panel_ui(
-                            ui,
-                            panel,
-                            &format!("{id_salt}/{}/{i}", fig.id),
-                            width,
-                            height,
-                        );
-                    });
+                    // Top-down inside the row, so that a panel's title sits above its
+                    // plot instead of taking the plot's width beside it.
+                    ui.allocate_ui_with_layout(
+                        egui::vec2(width, height),
+                        egui::Layout::top_down(egui::Align::Min),
+                        |ui| {
+                            panel_ui(
+                                ui,
+                                panel,
+                                &format!("{id_salt}/{}/{i}", fig.id),
+                                width,
+                                height,
+                            );
+                        },
+                    );
                 }
             }
         });
@@ -316,5 +326,12 @@ mod tests {
         assert!(labels.contains(&"1".to_string()));
         assert!(labels.contains(&"10".to_string()));
         assert!(labels.contains(&"0.2".to_string()) || labels.contains(&"2".to_string()));
+        // No mark outside the view (its label would land beside the axis).
+        let marks = log_grid(GridInput {
+            bounds: (-0.1, 2.8),
+            base_step_size: 0.01,
+        });
+        assert!(marks.iter().all(|m| m.value >= -0.1 && m.value <= 2.8));
+        assert!(marks.iter().any(|m| m.value == 2.0));
     }
 }

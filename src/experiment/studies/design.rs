@@ -211,7 +211,7 @@ fn helmholtz(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyE
             ..f.device.clone()
         };
         geometries.push(Geometry {
-            name: format!("g = {} um", sig(g, 4)),
+            name: format!("g = {} µm", sig(g, 4)),
             g_um: Some(g),
             device: build_device(&spec, nodes).map_err(|e| ctx.model_error(e))?,
         });
@@ -281,7 +281,7 @@ fn helmholtz(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyE
          zeta >= {} (Eq. 19; zeta = 1 is Eq. 20, zeta >= zeta_min is Eq. 32 with c = zeta_min^(-1/3)). \
          The pressure jump does not move either radius (it scales both estimates alike), so the back pressure \
          is left out here.\n\n\
-         | geometry | Helmholtz-limited R_o, GP (um) | Eq. 20/32 (um) | velocity-optimal R_o, GP (um) | Eq. 27 (um) | c x Eq. 27 (um) | GP ratio | c x GP ratio |\n\
+         | geometry | Helmholtz-limited R_o, GP (µm) | Eq. 20/32 (µm) | velocity-optimal R_o, GP (µm) | Eq. 27 (µm) | c x Eq. 27 (µm) | GP ratio | c x GP ratio |\n\
          |---|---|---|---|---|---|---|---|\n",
         sig(zeta, 3)
     );
@@ -308,12 +308,12 @@ fn helmholtz(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyE
         quantities.push(Quantity::new(
             format!("{prefix}.helmholtz_radius_{tag}_um"),
             r.helmholtz * 1e6,
-            "um",
+            "µm",
         ));
         quantities.push(Quantity::new(
             format!("{prefix}.velocity_optimal_radius_{tag}_um"),
             r.optimal * 1e6,
-            "um",
+            "µm",
         ));
     }
     let mean_ratio =
@@ -380,8 +380,8 @@ fn helmholtz(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyE
     };
     let radii = Panel::new(
         "a) orifice radius vs scale g",
-        Axis::log("scale g (um)"),
-        Axis::log("orifice radius R_o (um)"),
+        Axis::log("scale g (µm)"),
+        Axis::log("orifice radius R_o (µm)"),
     )
     .with_series(Series::line("Eq. 20/32 (Helmholtz condition)", pts(&|r| r.eq20)).with_color(0))
     .with_series(Series::line("Eq. 27 (velocity optimum)", pts(&|r| r.eq27)).with_color(1))
@@ -404,7 +404,7 @@ fn helmholtz(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyE
     };
     let ratio = Panel::new(
         "b) velocity-optimal / Helmholtz-limited radius",
-        Axis::log("scale g (um)"),
+        Axis::log("scale g (µm)"),
         Axis::linear("radius ratio (-)").with_range(1.0, 1.7),
     )
     .with_series(
@@ -452,27 +452,27 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
         Quantity::new(
             format!("{prefix}.orifice_radius_um"),
             d.orifice_radius * 1e6,
-            "um",
+            "µm",
         ),
         Quantity::new(
             format!("{prefix}.orifice_length_um"),
             d.orifice_length * 1e6,
-            "um",
+            "µm",
         ),
         Quantity::new(
             format!("{prefix}.cavity_height_um"),
             d.cavity_height * 1e6,
-            "um",
+            "µm",
         ),
         Quantity::new(
             format!("{prefix}.diaphragm_radius_um"),
             d.diaphragm_radius * 1e6,
-            "um",
+            "µm",
         ),
         Quantity::new(
             format!("{prefix}.diaphragm_thickness_um"),
             d.diaphragm_thickness * 1e6,
-            "um",
+            "µm",
         ),
         Quantity::new(
             format!("{prefix}.velocity_estimate_m_s"),
@@ -483,7 +483,7 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
         Quantity::new(
             format!("{prefix}.response_time_us"),
             perf.response_time * 1e6,
-            "us",
+            "µs",
         ),
         Quantity::new(
             format!("{prefix}.mode1_frequency_khz"),
@@ -545,7 +545,7 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
         let slow = perf.puff_time_slow_root;
         let _ = writeln!(
             md,
-            "\nPuff time at the optimum: quasi-steady 8 nu l V/(pi R_o^4 kT) = {} us, exact slow root of Eq. 17 = {} us \
+            "\nPuff time at the optimum: quasi-steady 8 nu l V/(pi R_o^4 kT) = {} µs, exact slow root of Eq. 17 = {} µs \
              (ratio {}; zeta = {}). The quasi-steady form is the one a single GP can use exactly; it over-states the \
              slow root by {} % here (tau/tau_qs = 1/(2 zeta^2 (1 - sqrt(1 - 1/zeta^2))), 1/2 at zeta = 1), so with \
              `puff_time = \"quasi_steady\"` the time limit is conservative by that much. {}",
@@ -642,14 +642,14 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             q.push(Quantity::new(
                 format!("{prefix}.simulated_puff_duration_us"),
                 t * 1e6,
-                "us",
+                "µs",
             ));
         }
         if let Some(t) = bound {
             q.push(Quantity::new(
                 format!("{prefix}.response_time_bound_us"),
                 t * 1e6,
-                "us",
+                "µs",
             ));
         }
         let inflow = s.min_velocity_after_peak < -v.inflow_tolerance * s.peak_velocity;
@@ -663,7 +663,7 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             && t > b
         {
             warnings.push(format!(
-                "the simulated puff lasts {} us, longer than the {} us bound",
+                "the simulated puff lasts {} µs, longer than the {} µs bound",
                 sig(t * 1e6, 3),
                 sig(b * 1e6, 3)
             ));
@@ -671,12 +671,12 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
         let _ = writeln!(
             md,
             "\n**Simulated check** (coupled model, step of {} V, damping {} N s/m^3, dt = {} ns, {} steps): peak U = {} m/s \
-             at t = {} us, {} x the GP's linear estimate {} m/s; smallest U after the peak {} m/s ({} of the peak: {}); \
-             puff duration (step to U = peak/e) {} us against the bound {} us.\n\n\
+             at t = {} µs, {} x the GP's linear estimate {} m/s; smallest U after the peak {} m/s ({} of the peak: {}); \
+             puff duration (step to U = peak/e) {} µs against the bound {} µs.\n\n\
              Why the peak is lower than the estimate: the estimate is Eq. 26 with the pressure jump of an \
              instantaneous deflection (Eq. 29). The simulated cavity pressure peaks at {} Pa, {} of that jump, because \
-             the diaphragm takes tau_d = {} us to deflect while the orifice drains the cavity with the time constant \
-             {} us (tau_d/tau = {}): at flight scale the mode-1 frequency requirement, not the orifice, sets the pace. \
+             the diaphragm takes tau_d = {} µs to deflect while the orifice drains the cavity with the time constant \
+             {} µs (tau_d/tau = {}): at flight scale the mode-1 frequency requirement, not the orifice, sets the pace. \
              This is the paper's caution that the estimates are linear, instantaneous-deflection theory; the ratio is \
              the correction a designer applies to the GP's velocity, and the response-time requirement (which does \
              include tau_d) is met with room to spare.",
@@ -702,7 +702,7 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
         let trace: Vec<[f64; 2]> = s.trace.iter().map(|[t, u]| [t * 1e6, *u]).collect();
         let mut panel = Panel::new(
             "",
-            Axis::linear("time after the step t (us)"),
+            Axis::linear("time after the step t (µs)"),
             Axis::linear("jet velocity U (m/s)"),
         )
         .with_series(Series::line("coupled simulation", trace))
@@ -718,7 +718,7 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
             panel = panel.with_marker(
                 Marker::vline(
                     b * 1e6,
-                    format!("response-time bound {} us", sig(b * 1e6, 3)),
+                    format!("response-time bound {} µs", sig(b * 1e6, 3)),
                 )
                 .with_color(3),
             );
@@ -728,7 +728,7 @@ fn actuator(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyEr
                 Marker::point(
                     t * 1e6,
                     s.peak_velocity / std::f64::consts::E,
-                    format!("U = peak/e at {} us", sig(t * 1e6, 3)),
+                    format!("U = peak/e at {} µs", sig(t * 1e6, 3)),
                 )
                 .with_color(2),
             );
@@ -776,13 +776,13 @@ fn layout_figure(id: &str, sol: &DesignSolution, p: &DesignProblem) -> Figure {
         let name = |s: String| if legend { s } else { String::new() };
         let mut panel = Panel::new(
             caption,
-            Axis::linear("radial position r (um)"),
-            Axis::linear("height above the diaphragm (um)"),
+            Axis::linear("radial position r (µm)"),
+            Axis::linear("height above the diaphragm (µm)"),
         )
         .with_series(
             Series::line(
                 name(format!(
-                    "PZT: R_p = {} um, t_p = {} um",
+                    "PZT: R_p = {} µm, t_p = {} µm",
                     sig(rp, 3),
                     sig(tp, 3)
                 )),
@@ -793,7 +793,7 @@ fn layout_figure(id: &str, sol: &DesignSolution, p: &DesignProblem) -> Figure {
         .with_series(
             Series::line(
                 name(format!(
-                    "diaphragm: R_d = {} um, t_d = {} um",
+                    "diaphragm: R_d = {} µm, t_d = {} µm",
                     sig(rd, 3),
                     sig(td, 3)
                 )),
@@ -803,7 +803,7 @@ fn layout_figure(id: &str, sol: &DesignSolution, p: &DesignProblem) -> Figure {
         )
         .with_series(
             Series::dashed(
-                name(format!("cavity: H = {} um", sig(h, 3))),
+                name(format!("cavity: H = {} µm", sig(h, 3))),
                 rect(-rd, rd, 0.0, h),
             )
             .with_color(5),
@@ -811,7 +811,7 @@ fn layout_figure(id: &str, sol: &DesignSolution, p: &DesignProblem) -> Figure {
         .with_series(
             Series::line(
                 name(format!(
-                    "lid: l = {} um, orifice R_o = {} um",
+                    "lid: l = {} µm, orifice R_o = {} µm",
                     sig(l, 3),
                     sig(ro, 3)
                 )),
@@ -919,7 +919,7 @@ fn pareto(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyErro
     let base_z = base.min_damping_ratio.unwrap_or(f64::NAN);
     let sizes_panel =
         |title: &str, x: Axis, xs: &[f64], sols: &[Option<DesignSolution>], k: f64| {
-            let mut p = Panel::new(title, x, Axis::log("optimal size (um)"));
+            let mut p = Panel::new(title, x, Axis::log("optimal size (µm)"));
             for (i, name) in [(RO, "R_o"), (L, "l"), (H, "H"), (RD, "R_d"), (TD, "t_d")] {
                 p = p.with_series(Series::line(name, size(xs, sols, k, i)).with_color(i));
             }
@@ -927,7 +927,7 @@ fn pareto(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyErro
         };
     let panel_a = Panel::new(
         "a) velocity vs response-time bound",
-        Axis::log("response-time bound (us)"),
+        Axis::log("response-time bound (µs)"),
         Axis::linear("optimal velocity estimate U (m/s)"),
     )
     .with_series(Series::line_markers(
@@ -948,7 +948,7 @@ fn pareto(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyErro
     .with_marker(Marker::point(base_z, base_sol.gp_velocity, "the flight design").with_color(1));
     let panel_c = sizes_panel(
         "c) sizes along front a",
-        Axis::log("response-time bound (us)"),
+        Axis::log("response-time bound (µs)"),
         &times,
         &front_t,
         to_us,
@@ -997,7 +997,7 @@ fn pareto(ctx: &Context<'_>, spec: &DesignSpec) -> Result<StudyOutput, StudyErro
     let slope_z = slope(&zetas, &front_z, base_z);
     let mut md = format!(
         "Each point is one Clarabel solve of the flight problem with one requirement changed ({} + {} solves; \
-         {} and {} infeasible, left as gaps). Burst period {} us.\n\n\
+         {} and {} infeasible, left as gaps). Burst period {} µs.\n\n\
          At the flight design the dual of the response-time bound is {} and the front's log-slope there is {}; \
          the dual of zeta_min is {} and the front's log-slope is {} (duals are -d ln U/d ln bound for lower \
          bounds, so the zeta front falls with that slope). Between grid points the slopes are chords, so they \
