@@ -71,7 +71,7 @@ pub fn install_hint() -> String {
         "Install the rerun viewer matching this program's rerun SDK ({v}), e.g. in a Python venv:\n\
          \x20   python3 -m venv .venv-rerun && .venv-rerun/bin/pip install rerun-sdk=={v}\n\
          \x20   export PATH=\"$PWD/.venv-rerun/bin:$PATH\"\n\
-         (needs an OpenGL or Vulkan capable display), or write a file with `--save-rrd FILE` \
+         (it renders with wgpu: a GPU driver or Vulkan; Mesa's software OpenGL is not enough), or write a file with `--save-rrd FILE` \
          and open it later with `rerun FILE`."
     )
 }
