@@ -4,10 +4,8 @@
 //! the uncoupled oscillators) and the checks of bad input.
 
 use microjet::analysis::frequency_response::{ResponseSettings, steady_response};
+use microjet::analysis::linear_response::{Coupling, linear_response, resonator_gain};
 use microjet::experiment::spec::{DeflectionMetric, DriveConstraint, RangeSpec};
-use microjet::experiment::studies::frequency_response::{
-    Coupling, linear_response, resonator_gain,
-};
 use microjet::experiment::studies::pzt_sizing::{SizingModel, voltage};
 use microjet::experiment::{self, Experiment, NoProgress, StudyOutput};
 use microjet::model::actuator::{Environment, SimulationConfig};

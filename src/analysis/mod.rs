@@ -1,7 +1,9 @@
 //! Analyses built on the core model: the measurements a study makes of a simulation
-//! (frequency responses, peaks, ring-downs). Pure computation, no I/O.
+//! (frequency responses, peaks, ring-downs) and the model linearised in the frequency
+//! domain. Pure computation, no I/O.
 
 pub mod frequency_response;
+pub mod linear_response;
 pub mod periodic;
 pub mod profiles;
 pub mod puff;

@@ -21,9 +21,9 @@
 
 use super::common::{config, modes, par_map, sig};
 use crate::analysis::frequency_response::{ResponsePoint, ResponseSettings, steady_response};
+use crate::analysis::linear_response::{Coupling, LinearResponse, linear_response, resonator_gain};
 use crate::analysis::search::golden_max;
 use crate::closed_form::helmholtz::oscillating_root;
-use crate::closed_form::womersley::Womersley;
 use crate::complex::Complex as C;
 use crate::error::ModelError;
 use crate::experiment::load::drive_amplitude;
@@ -35,123 +35,8 @@ use crate::model::device::Device;
 use crate::model::plate::Plate;
 use crate::output::results::Quantity;
 use crate::theory;
-use nalgebra::{Complex, DMatrix, DVector};
 use std::f64::consts::PI;
 use std::fmt::Write;
-
-/// How the linearised frequency-domain model treats the cavity pressure on the plate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Coupling {
-    /// The cavity pressure acts back on the plate (the actuator).
-    Coupled,
-    /// The plate moves as in vacuum and drives the resonator as a volume source.
-    OneWay,
-}
-
-/// Amplitudes of the linearised steady response at one frequency.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LinearResponse {
-    /// Drive frequency, Hz.
-    pub frequency: f64,
-    /// Jet velocity amplitude: outlet cross-section mean Ū₂ (Eq. 10 linearised), m/s.
-    pub jet_velocity: f64,
-    /// Diaphragm volume-velocity amplitude |dV/dt| divided by the orifice area, m/s:
-    /// the jet velocity an incompressible cavity would give.
-    pub diaphragm_velocity: f64,
-    /// Cavity pressure amplitude, Pa.
-    pub cavity_pressure: f64,
-}
-
-/// Linearised steady response of `device` (plate on `nodes` nodes) to a sine of
-/// `amplitude` V at `frequency` Hz.
-///
-/// With e^{iωt} phasors, the plate (K − ω²M + iωC)w = f_p V − a p, the isothermal cavity
-/// (V₀/kT) iω p = ρ_a(iω aᵀw − πR_o²Ū₁) and the orifice Ū₁ = Y(ω) p/l, Y the Womersley
-/// mean velocity per unit pressure gradient (the linearised Eq. 11), give
-/// p = ρ_a iω aᵀw / D with D = (V₀/kT)iω + ρ_a πR_o² Y/l: a rank-one term
-/// (ρ_a iω/D) a aᵀ added to the plate's dynamic stiffness. The jet is the outlet mean
-/// of Eq. 10 linearised, Ū₂ = Ū₁ − l iω p/(2ρ_a kT).
-pub fn linear_response(
-    device: &Device,
-    nodes: usize,
-    amplitude: f64,
-    frequency: f64,
-    coupling: Coupling,
-) -> Result<LinearResponse, ModelError> {
-    let plate = Plate::new(device.plate_spec(nodes))?;
-    let n = plate.n_free();
-    let omega = 2.0 * PI * frequency;
-    let air = device.air;
-    let y = Womersley::new(
-        device.orifice.radius,
-        air.ambient_density,
-        air.kinematic_viscosity,
-        omega,
-        1.0,
-    )?
-    .mean_velocity_phasor();
-    let y = Complex::new(y.re, y.im);
-    let l = device.orifice.length;
-    let area_o = PI * device.orifice.radius.powi(2);
-    let iw = Complex::new(0.0, omega);
-    let d = iw * (device.cavity_volume() / air.kt()) + y * (air.ambient_density * area_o / l);
-    let back = match coupling {
-        Coupling::Coupled => iw * air.ambient_density / d,
-        Coupling::OneWay => Complex::new(0.0, 0.0),
-    };
-    let a = plate.area();
-    let k = plate.stiffness();
-    let m = plate.mass();
-    let c = plate.damping();
-    let matrix = DMatrix::from_fn(n, n, |i, j| {
-        let mut x = Complex::new(k.get(i, j), 0.0) + back * (a[i] * a[j]);
-        if i == j {
-            x += Complex::new(-omega * omega * m[i], omega * c[i]);
-        }
-        x
-    });
-    let load = plate.piezo_load();
-    let rhs = DVector::from_fn(n, |i, _| Complex::new(load[i] * amplitude, 0.0));
-    let w = matrix
-        .lu()
-        .solve(&rhs)
-        .ok_or_else(|| ModelError::Singular("linearised coupled plate matrix".into()))?;
-    let volume: Complex<f64> = (0..n).map(|i| w[i] * a[i]).sum();
-    let q = iw * volume;
-    let p = q * air.ambient_density / d;
-    let u1 = y * p / l;
-    let u2 = u1 - iw * p * (l / (2.0 * air.ambient_density * air.kt()));
-    Ok(LinearResponse {
-        frequency,
-        jet_velocity: u2.norm(),
-        diaphragm_velocity: q.norm() / area_o,
-        cavity_pressure: p.norm(),
-    })
-}
-
-/// Jet velocity per diaphragm volume velocity of the cavity–orifice resonator alone,
-/// Ū₂/(Q/πR_o²) (dimensionless; 1 at low frequency, where the cavity passes the volume on).
-pub fn resonator_gain(device: &Device, frequency: f64) -> Result<f64, ModelError> {
-    let omega = 2.0 * PI * frequency;
-    let air = device.air;
-    let y = Womersley::new(
-        device.orifice.radius,
-        air.ambient_density,
-        air.kinematic_viscosity,
-        omega,
-        1.0,
-    )?
-    .mean_velocity_phasor();
-    let y = Complex::new(y.re, y.im);
-    let l = device.orifice.length;
-    let area_o = PI * device.orifice.radius.powi(2);
-    let iw = Complex::new(0.0, omega);
-    let d = iw * (device.cavity_volume() / air.kt()) + y * (air.ambient_density * area_o / l);
-    // Per unit volume velocity Q: p = ρ_a Q/D.
-    let p = air.ambient_density / d;
-    let u2 = y * p / l - iw * p * (l / (2.0 * air.ambient_density * air.kt()));
-    Ok((u2 * area_o).norm())
-}
 
 /// The Helmholtz resonator's own numbers at the device's orifice.
 #[derive(Debug, Clone, Copy)]
