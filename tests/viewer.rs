@@ -299,3 +299,55 @@ fn an_invalid_experiment_file_is_listed_with_its_problems() {
         "This experiment file cannot be used"
     ));
 }
+
+#[test]
+fn every_repository_study_opens_on_the_committed_results() {
+    // The real experiments/ and the figures/ that `reproduce` wrote and the repository
+    // keeps: every study is listed, has stored results, and shows its first figure's
+    // panels and every headline number of results.json.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let exports = tempfile::tempdir().expect("tmp");
+    let files = std::fs::read_dir(root.join("experiments"))
+        .expect("experiments/")
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "toml"))
+        })
+        .count();
+    let mut h = harness(Viewer::new(ViewerConfig {
+        experiments_dir: root.join("experiments"),
+        results_dir: root.join("figures"),
+        export_dir: exports.path().to_path_buf(),
+    }));
+    h.run();
+    let entries = h.state().catalog().entries.clone();
+    assert_eq!(entries.len(), files, "one entry per experiment file");
+    for entry in &entries {
+        assert!(
+            !matches!(
+                entry.stored.freshness,
+                microjet::viewer::catalog::Freshness::Missing(_)
+            ),
+            "{}: results missing from figures/",
+            entry.id
+        );
+        assert!(
+            entry.stored.problems.is_empty(),
+            "{}: {:?}",
+            entry.id,
+            entry.stored.problems
+        );
+        h.get_by_label(&Viewer::list_label(entry)).click();
+        h.run();
+        let fig = entry.stored.figures.first().expect("a stored figure");
+        assert!(has_label(&h, &fig.title), "{}: figure title", entry.id);
+        for panel in &fig.panels {
+            let plot = format!("plot of {} against {}", panel.y.label, panel.x.label);
+            assert!(has_label(&h, &plot), "{}: {plot}", entry.id);
+        }
+        assert!(!entry.stored.quantities.is_empty(), "{}: numbers", entry.id);
+        for q in &entry.stored.quantities {
+            assert!(has_label(&h, &q.id), "{}: table row {}", entry.id, q.id);
+        }
+    }
+}

@@ -242,9 +242,23 @@ impl ParamEditor {
     /// Draws the panel; returns true when a value changed.
     pub fn ui(&mut self, ui: &mut Ui) -> bool {
         let mut changed = false;
+        let designs_sizes = self.table.get("kind").and_then(Value::as_str) == Some("design");
         egui::CollapsingHeader::new("Device")
             .default_open(true)
             .show(ui, |ui| {
+                if designs_sizes {
+                    // The optimiser picks R_o, l, H, R_d and t_d: what this device still
+                    // sets is its materials, the PZT proportions and the drive.
+                    ui.label(
+                        egui::RichText::new(
+                            "The design chooses the sizes; this device gives the materials, the \
+                             PZT proportions R_p/R_d and t_p/t_d, and the reference size of the \
+                             plate laws.",
+                        )
+                        .small()
+                        .weak(),
+                    );
+                }
                 egui::Grid::new("device_params")
                     .num_columns(2)
                     .striped(true)
