@@ -309,7 +309,8 @@ pub fn run(ctx: &Context<'_>) -> Result<StudyOutput, StudyError> {
                 "Eq. 20 (Helmholtz threshold)",
                 g_line.iter().map(|g| [*g, eq(*g, 20)]),
             )
-            .with_color(3),
+            // Not 3: the numerical variants below take colours 0–3.
+            .with_color(4),
         );
     ratio_panel = ratio_panel.with_marker(Marker::hline(
         theory::PAPER_CORRECTION_FACTOR,
