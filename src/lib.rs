@@ -17,6 +17,7 @@ pub mod design;
 pub mod error;
 pub mod experiment;
 pub mod figure;
+pub mod format;
 pub mod model;
 pub mod output;
 pub mod pipeline;

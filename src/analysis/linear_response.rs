@@ -36,6 +36,59 @@ pub struct LinearResponse {
     pub cavity_pressure: f64,
 }
 
+/// The cavity and orifice at one frequency: the orifice admittance Y(ω) (Womersley mean
+/// velocity per unit pressure gradient) and D = (V₀/kT)iω + ρ_a πR_o² Y/l, so that a
+/// diaphragm volume velocity Q gives p = ρ_a Q/D and the outlet jet Ū₂ = Y p/l − l iω p/(2ρ_a kT).
+struct CavityOrifice {
+    admittance: Complex<f64>,
+    iw: Complex<f64>,
+    denominator: Complex<f64>,
+    length: f64,
+    area: f64,
+    density: f64,
+    kt: f64,
+}
+
+impl CavityOrifice {
+    fn new(device: &Device, omega: f64) -> Result<CavityOrifice, ModelError> {
+        let air = device.air;
+        let y = Womersley::new(
+            device.orifice.radius,
+            air.ambient_density,
+            air.kinematic_viscosity,
+            omega,
+            1.0,
+        )?
+        .mean_velocity_phasor();
+        let admittance = Complex::new(y.re, y.im);
+        let length = device.orifice.length;
+        let area = PI * device.orifice.radius.powi(2);
+        let iw = Complex::new(0.0, omega);
+        let denominator = iw * (device.cavity_volume() / air.kt())
+            + admittance * (air.ambient_density * area / length);
+        Ok(CavityOrifice {
+            admittance,
+            iw,
+            denominator,
+            length,
+            area,
+            density: air.ambient_density,
+            kt: air.kt(),
+        })
+    }
+
+    /// Cavity pressure phasor for a diaphragm volume velocity `q`.
+    fn pressure(&self, q: Complex<f64>) -> Complex<f64> {
+        q * self.density / self.denominator
+    }
+
+    /// Outlet jet velocity phasor Ū₂ (Eq. 10 linearised) for a cavity pressure `p`.
+    fn jet(&self, p: Complex<f64>) -> Complex<f64> {
+        self.admittance * p / self.length
+            - self.iw * p * (self.length / (2.0 * self.density * self.kt))
+    }
+}
+
 /// Linearised steady response of `device` (plate on `nodes` nodes) to a sine of
 /// `amplitude` V at `frequency` Hz.
 ///
@@ -55,22 +108,10 @@ pub fn linear_response(
     let plate = Plate::new(device.plate_spec(nodes))?;
     let n = plate.n_free();
     let omega = 2.0 * PI * frequency;
-    let air = device.air;
-    let y = Womersley::new(
-        device.orifice.radius,
-        air.ambient_density,
-        air.kinematic_viscosity,
-        omega,
-        1.0,
-    )?
-    .mean_velocity_phasor();
-    let y = Complex::new(y.re, y.im);
-    let l = device.orifice.length;
-    let area_o = PI * device.orifice.radius.powi(2);
-    let iw = Complex::new(0.0, omega);
-    let d = iw * (device.cavity_volume() / air.kt()) + y * (air.ambient_density * area_o / l);
+    let resonator = CavityOrifice::new(device, omega)?;
+    let iw = resonator.iw;
     let back = match coupling {
-        Coupling::Coupled => iw * air.ambient_density / d,
+        Coupling::Coupled => iw * resonator.density / resonator.denominator,
         Coupling::OneWay => Complex::new(0.0, 0.0),
     };
     let a = plate.area();
@@ -92,13 +133,11 @@ pub fn linear_response(
         .ok_or_else(|| ModelError::Singular("linearised coupled plate matrix".into()))?;
     let volume: Complex<f64> = (0..n).map(|i| w[i] * a[i]).sum();
     let q = iw * volume;
-    let p = q * air.ambient_density / d;
-    let u1 = y * p / l;
-    let u2 = u1 - iw * p * (l / (2.0 * air.ambient_density * air.kt()));
+    let p = resonator.pressure(q);
     Ok(LinearResponse {
         frequency,
-        jet_velocity: u2.norm(),
-        diaphragm_velocity: q.norm() / area_o,
+        jet_velocity: resonator.jet(p).norm(),
+        diaphragm_velocity: q.norm() / resonator.area,
         cavity_pressure: p.norm(),
     })
 }
@@ -107,22 +146,7 @@ pub fn linear_response(
 /// Ū₂/(Q/πR_o²) (dimensionless; 1 at low frequency, where the cavity passes the volume on).
 pub fn resonator_gain(device: &Device, frequency: f64) -> Result<f64, ModelError> {
     let omega = 2.0 * PI * frequency;
-    let air = device.air;
-    let y = Womersley::new(
-        device.orifice.radius,
-        air.ambient_density,
-        air.kinematic_viscosity,
-        omega,
-        1.0,
-    )?
-    .mean_velocity_phasor();
-    let y = Complex::new(y.re, y.im);
-    let l = device.orifice.length;
-    let area_o = PI * device.orifice.radius.powi(2);
-    let iw = Complex::new(0.0, omega);
-    let d = iw * (device.cavity_volume() / air.kt()) + y * (air.ambient_density * area_o / l);
-    // Per unit volume velocity Q: p = ρ_a Q/D.
-    let p = air.ambient_density / d;
-    let u2 = y * p / l - iw * p * (l / (2.0 * air.ambient_density * air.kt()));
-    Ok((u2 * area_o).norm())
+    let resonator = CavityOrifice::new(device, omega)?;
+    let p = resonator.pressure(Complex::new(1.0, 0.0));
+    Ok((resonator.jet(p) * resonator.area).norm())
 }

@@ -51,6 +51,9 @@ struct Args {
 /// outputs are still written, then the run exits with 130.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
+/// What results.json and the recording say of a study the interrupt stopped.
+const INTERRUPTED_BEFORE_FINISH: &str = "interrupted before it finished";
+
 struct Bar(ProgressBar);
 
 impl Progress for Bar {
@@ -213,7 +216,7 @@ fn run() -> Result<ExitCode> {
             let logged = match &outcome {
                 Outcome::Done(out) => rec.record_study(exp, out, trace).map(|_| ()),
                 Outcome::Failed(message) => rec.record_failure(exp, message),
-                Outcome::Interrupted => rec.record_failure(exp, "interrupted before it finished"),
+                Outcome::Interrupted => rec.record_failure(exp, INTERRUPTED_BEFORE_FINISH),
             };
             if let Err(e) = logged {
                 rerun_failure.get_or_insert(format!("recording {}: {e}", f.id));
@@ -254,7 +257,7 @@ fn run() -> Result<ExitCode> {
                     &f.id,
                     &f.title,
                     elapsed,
-                    "interrupted before it finished",
+                    INTERRUPTED_BEFORE_FINISH,
                 ));
             }
         }

@@ -371,11 +371,11 @@ impl DesignSolution {
 }
 
 fn um(x: f64) -> String {
-    crate::design::report::sig(x * 1e6, 4)
+    crate::format::sig(x * 1e6, 4)
 }
 
 fn num(x: f64) -> String {
-    crate::design::report::sig(x, 4)
+    crate::format::sig(x, 4)
 }
 
 impl DesignProblem {

@@ -7,19 +7,7 @@
 use crate::design::problem::{ConstraintKind, DesignSolution};
 use std::fmt::Write;
 
-/// `x` with `digits` significant digits (the design module formats its own tables, so it
-/// does not depend on the experiment layer that uses it).
-pub fn sig(x: f64, digits: usize) -> String {
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    let mag = x.abs().log10().floor() as i32;
-    let decimals = (digits as i32 - 1 - mag).max(0) as usize;
-    format!("{x:.decimals$}")
-}
+use crate::format::sig;
 
 /// Rows (quantity, value, unit) describing the optimal design.
 pub fn design_rows(sol: &DesignSolution) -> Vec<(String, String, &'static str)> {

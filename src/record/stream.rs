@@ -799,7 +799,7 @@ fn headline_table(quantities: &[Quantity]) -> String {
             md,
             "| `{}` | {} | {} | {paper} | {tol} | {verdict} | {} |",
             q.id,
-            crate::experiment::studies::common::sig(q.value, 6),
+            crate::format::sig(q.value, 6),
             q.unit,
             q.paper_note.replace('|', "\\|")
         );

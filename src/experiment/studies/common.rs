@@ -103,15 +103,4 @@ pub fn refine_max(
     golden_max(f, lo, hi, tol).map_err(|e| ctx.model_error(e))
 }
 
-/// Formats a number with `sig` significant digits for reports.
-pub fn sig(x: f64, digits: usize) -> String {
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    let mag = x.abs().log10().floor() as i32;
-    let decimals = (digits as i32 - 1 - mag).max(0) as usize;
-    format!("{x:.decimals$}")
-}
+pub use crate::format::sig;
