@@ -17,7 +17,7 @@ use microjet::model::regime::{Conditions, regime_warnings};
 use proptest::prelude::*;
 use std::path::Path;
 
-const BASE: &str = include_str!("../experiments/fig2_resonance.toml");
+const BASE: &str = include_str!("../../experiments/fig2_resonance.toml");
 
 /// Fragments a mutation inserts: TOML syntax, values of every type, odd numbers.
 const FRAGMENTS: &[&str] = &[

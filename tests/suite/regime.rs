@@ -6,7 +6,7 @@ use microjet::experiment::{NoProgress, StudyError, parse, run};
 use microjet::pipeline::{SECTIONS_DIR, write_study};
 use std::path::Path;
 
-const FIG2: &str = include_str!("../experiments/fig2_resonance.toml");
+const FIG2: &str = include_str!("../../experiments/fig2_resonance.toml");
 
 fn fig2_with(edit: impl Fn(String) -> String) -> microjet::experiment::Experiment {
     let text = edit(FIG2.replace("points = 61", "points = 5"));

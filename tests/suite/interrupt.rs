@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
-const FIG2: &str = include_str!("../experiments/fig2_resonance.toml");
+const FIG2: &str = include_str!("../../experiments/fig2_resonance.toml");
 const STUDIES: [&str; 3] = ["ka", "kb", "kc"];
 
 /// A copy of Fig. 2 under `id`, with a shorter sweep.

@@ -4,7 +4,7 @@
 //! corrupt results give a message instead of a panic.
 #![cfg(feature = "viewer")]
 
-mod support;
+use crate::support;
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;

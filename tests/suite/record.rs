@@ -5,7 +5,7 @@
 //! `.rrd` file starts with rerun's file header.
 #![cfg(feature = "rerun")]
 
-mod support;
+use crate::support;
 
 use microjet::experiment::{self, NoProgress};
 use microjet::record::{Recorder, TraceSettings, trace};
