@@ -18,18 +18,12 @@ use microjet::design::plate_law::{PlateLaws, plate_response};
 use microjet::design::problem::{ConstraintKind, DESIGN_VARIABLES, DesignVector, RD, S, TD, U};
 use microjet::design::verify::{SimulationSettings, simulate};
 use microjet::design::{DesignError, DesignProblem, GpError, PuffTimeModel, Requirements};
-use microjet::experiment::{self, Experiment, NoProgress, studies};
-use std::path::Path;
+use microjet::experiment::{self, NoProgress, studies};
 
-fn load(name: &str) -> Experiment {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("experiments")
-        .join(name);
-    experiment::load(&path).unwrap_or_else(|e| panic!("{e}"))
-}
+use crate::support::{experiment_path, load_experiment};
 
 fn flight_requirements() -> Requirements {
-    studies::design::requirements(&load("design_flight.toml")).expect("requirements")
+    studies::design::requirements(&load_experiment("design_flight.toml")).expect("requirements")
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -342,7 +336,7 @@ fn infeasible_requirements_name_the_conflicting_constraints() {
 
 #[test]
 fn bad_requirement_values_are_named_in_the_file() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/design_flight.toml");
+    let path = experiment_path("design_flight.toml");
     let text = std::fs::read_to_string(&path).expect("file");
     let bad = text
         .replace("max_area_ratio = 0.1", "max_area_ratio = 1.5")
@@ -364,7 +358,7 @@ fn bad_requirement_values_are_named_in_the_file() {
 
 #[test]
 fn helmholtz_orifice_study_reproduces_eqs_20_27_and_33() {
-    let exp = load("design_helmholtz.toml");
+    let exp = load_experiment("design_helmholtz.toml");
     let out = experiment::run(&exp, &NoProgress).expect("study");
     let q = |id: &str| {
         out.quantities
@@ -387,7 +381,7 @@ fn helmholtz_orifice_study_reproduces_eqs_20_27_and_33() {
 
 #[test]
 fn pareto_fronts_are_monotone() {
-    let mut exp = load("design_pareto.toml");
+    let mut exp = load_experiment("design_pareto.toml");
     if let Some(p) = exp.file.design.as_mut().and_then(|d| d.pareto.as_mut()) {
         p.response_time_burst_periods.points = 12;
         p.min_damping_ratio.points = 12;

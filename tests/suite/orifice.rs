@@ -17,6 +17,8 @@ use microjet::error::ModelError;
 use microjet::model::air::Air;
 use microjet::model::orifice::*;
 
+use crate::support::assert_second_order;
+
 const AIR: Air = Air::PAPER;
 const GEOMETRY: OrificeGeometry = OrificeGeometry {
     radius: 0.5e-3,
@@ -205,25 +207,6 @@ fn womersley_production_grids() {
     }
 }
 
-/// Observed orders log2(e_k/e_{k+1}) for errors at resolutions refined by two.
-fn observed_orders(errors: [f64; 3]) -> [f64; 2] {
-    [
-        (errors[0] / errors[1]).log2(),
-        (errors[1] / errors[2]).log2(),
-    ]
-}
-
-fn assert_second_order(label: &str, errors: [f64; 3]) {
-    let orders = observed_orders(errors);
-    println!(
-        "{label}: errors {:.3e} {:.3e} {:.3e}, observed orders {:.3} {:.3}",
-        errors[0], errors[1], errors[2], orders[0], orders[1]
-    );
-    for p in orders {
-        assert!((1.8..=2.3).contains(&p), "{label}: observed order {p}");
-    }
-}
-
 #[test]
 fn womersley_second_order_in_radius() {
     // Δr halves (10, 20, 40 intervals); 4000 steps per period keep the time error ~1e-6,
@@ -235,8 +218,8 @@ fn womersley_second_order_in_radius() {
         .collect();
     let centre = [0, 1, 2].map(|i| compare(runs[i].centre, runs[i].centre_exact).2);
     let mean = [0, 1, 2].map(|i| compare(runs[i].mean, runs[i].mean_exact).2);
-    assert_second_order("Δr refinement, centre", centre);
-    assert_second_order("Δr refinement, mean", mean);
+    assert_second_order("Δr refinement, centre", &centre);
+    assert_second_order("Δr refinement, mean", &mean);
 }
 
 #[test]
@@ -250,8 +233,8 @@ fn womersley_second_order_in_time() {
         .collect();
     let centre = [0, 1, 2].map(|i| compare(runs[i].centre, runs[i].centre_exact).2);
     let mean = [0, 1, 2].map(|i| compare(runs[i].mean, runs[i].mean_exact).2);
-    assert_second_order("Δt refinement, centre", centre);
-    assert_second_order("Δt refinement, mean", mean);
+    assert_second_order("Δt refinement, centre", &centre);
+    assert_second_order("Δt refinement, mean", &mean);
 }
 
 #[test]
@@ -369,8 +352,8 @@ fn nonlinear_terms_keep_second_order_in_time() {
     let runs = [25, 50, 100].map(compressible_transient);
     let mean = runs.map(|(m, _)| (m - mean_ref).abs() / mean_ref.abs());
     let centre = runs.map(|(_, c)| (c - centre_ref).abs() / centre_ref.abs());
-    assert_second_order("Δt refinement, compressible transient, mean", mean);
-    assert_second_order("Δt refinement, compressible transient, centre", centre);
+    assert_second_order("Δt refinement, compressible transient, mean", &mean);
+    assert_second_order("Δt refinement, compressible transient, centre", &centre);
 }
 
 #[test]

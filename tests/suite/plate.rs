@@ -11,6 +11,8 @@ use microjet::model::laminate::{Laminate, Material, SectionProperties};
 use microjet::model::modal::modal_analysis;
 use microjet::model::plate::{Plate, PlateSpec, PlateStepper};
 
+use crate::support::assert_second_order;
+
 const BRASS: Material = Material {
     youngs_modulus: 110e9,
     poisson_ratio: 0.35,
@@ -42,22 +44,6 @@ fn spec(n: usize, piezo_radius: f64) -> PlateSpec {
         damping: 0.0,
         moment_per_volt: laminate().moment_per_volt(171e-12),
         n_nodes: n,
-    }
-}
-
-/// Observed order from errors at successive halvings of the step.
-fn orders(errors: &[f64]) -> Vec<f64> {
-    errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect()
-}
-
-fn assert_second_order(what: &str, errors: &[f64]) {
-    let p = orders(errors);
-    println!("{what}: errors {errors:?}, observed orders {p:.3?}");
-    for o in &p {
-        assert!(
-            (1.8..=2.3).contains(o),
-            "{what}: observed order {o} not ≈ 2 ({errors:?})"
-        );
     }
 }
 

@@ -7,36 +7,16 @@ use microjet::analysis::frequency_response::{ResponseSettings, steady_response};
 use microjet::analysis::linear_response::{Coupling, linear_response, resonator_gain};
 use microjet::experiment::spec::{DeflectionMetric, DriveConstraint, RangeSpec};
 use microjet::experiment::studies::pzt_sizing::{SizingModel, voltage};
-use microjet::experiment::{self, Experiment, NoProgress, StudyOutput};
+use microjet::experiment::{self, Experiment};
 use microjet::model::actuator::{Environment, SimulationConfig};
 use microjet::model::device::Device;
 use std::f64::consts::PI;
 use std::path::Path;
 
-fn path(name: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("experiments")
-        .join(name)
-}
-
-fn load(name: &str) -> Experiment {
-    experiment::load(&path(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
-}
-
-fn run(exp: &Experiment) -> StudyOutput {
-    experiment::run(exp, &NoProgress).unwrap_or_else(|e| panic!("{}: {e}", exp.file.id))
-}
-
-fn value(out: &StudyOutput, id: &str) -> f64 {
-    out.quantities
-        .iter()
-        .find(|q| q.id == id)
-        .unwrap_or_else(|| panic!("no quantity {id}"))
-        .value
-}
+use crate::support::{experiment_path, load_experiment, quantity_value, run_study};
 
 fn reduced_pzt() -> Experiment {
-    let mut exp = load("pzt_sizing.toml");
+    let mut exp = load_experiment("pzt_sizing.toml");
     exp.file.grid.diaphragm_nodes = 40;
     let s = exp.file.pzt_sizing.as_mut().expect("[pzt_sizing]");
     s.thickness_um.points = 15;
@@ -50,22 +30,25 @@ fn reduced_pzt() -> Experiment {
 #[test]
 fn pzt_optima_are_interior_at_fixed_field_and_consistent() {
     let exp = reduced_pzt();
-    let out = run(&exp);
-    let t = value(&out, "pzt.optimal_thickness_um");
-    let r = value(&out, "pzt.optimal_radius_mm");
+    let out = run_study(&exp);
+    let t = quantity_value(&out, "pzt.optimal_thickness_um");
+    let r = quantity_value(&out, "pzt.optimal_radius_mm");
     println!("headline t_p = {t} µm, R_p = {r} mm");
     // Swept volume at fixed field, jointly: an interior optimum near the paper's.
     assert!((120.0..140.0).contains(&t), "t_p = {t}");
     assert!((10.3..11.0).contains(&r), "R_p = {r}");
     assert!(out.warnings.is_empty(), "{:?}", out.warnings);
     // At fixed R_p, centre deflection and swept volume are proportional.
-    assert!(value(&out, "pzt.centre_volume_curve_mismatch") < 1e-8);
+    assert!(quantity_value(&out, "pzt.centre_volume_curve_mismatch") < 1e-8);
     // Volume favours a larger PZT than the centre deflection, at given t_p and jointly.
     assert!(
-        value(&out, "pzt.radius_at_actual_thickness_volume_mm")
-            > value(&out, "pzt.radius_at_actual_thickness_centre_mm")
+        quantity_value(&out, "pzt.radius_at_actual_thickness_volume_mm")
+            > quantity_value(&out, "pzt.radius_at_actual_thickness_centre_mm")
     );
-    assert!(value(&out, "pzt.joint_volume_radius_mm") > value(&out, "pzt.joint_centre_radius_mm"));
+    assert!(
+        quantity_value(&out, "pzt.joint_volume_radius_mm")
+            > quantity_value(&out, "pzt.joint_centre_radius_mm")
+    );
 
     // The joint optimum is no worse than either one-dimensional optimum of the same
     // metric and constraint, and better than the actual PZT.
@@ -84,15 +67,18 @@ fn pzt_optima_are_interior_at_fixed_field_and_consistent() {
                 .metric(DeflectionMetric::SweptVolume)
     };
     let joint = vol(t, r);
-    let t_only = vol(value(&out, "pzt.thickness_at_actual_radius_um"), 11.0);
+    let t_only = vol(
+        quantity_value(&out, "pzt.thickness_at_actual_radius_um"),
+        11.0,
+    );
     let r_only = vol(
         100.0,
-        value(&out, "pzt.radius_at_actual_thickness_volume_mm"),
+        quantity_value(&out, "pzt.radius_at_actual_thickness_volume_mm"),
     );
     let actual = vol(100.0, 11.0);
     assert!(joint >= t_only * (1.0 - 1e-9) && joint >= r_only * (1.0 - 1e-9));
     assert!(t_only > actual && r_only > actual);
-    assert!((value(&out, "pzt.optimum_gain") - joint / actual).abs() < 1e-6);
+    assert!((quantity_value(&out, "pzt.optimum_gain") - joint / actual).abs() < 1e-6);
     // A local check of the optimum: moving either dimension loses volume.
     for (dt, dr) in [(2.0, 0.0), (-2.0, 0.0), (0.0, 0.05), (0.0, -0.05)] {
         assert!(
@@ -117,21 +103,21 @@ fn pzt_fixed_voltage_favours_the_thinnest_and_the_drive_level_moves_nothing() {
     assert!(per_volt.windows(2).all(|w| w[0] > w[1]), "{per_volt:?}");
 
     // The deflection is linear in the drive: doubling the field leaves the optimum.
-    let base = run(&reduced_pzt());
+    let base = run_study(&reduced_pzt());
     let mut doubled = reduced_pzt();
     let s = doubled.file.pzt_sizing.as_mut().expect("spec");
     s.field_v_per_um *= 2.0;
     s.voltage_v *= 2.0;
-    let doubled = run(&doubled);
+    let doubled = run_study(&doubled);
     for id in ["pzt.optimal_thickness_um", "pzt.optimal_radius_mm"] {
-        let (a, b) = (value(&base, id), value(&doubled, id));
+        let (a, b) = (quantity_value(&base, id), quantity_value(&doubled, id));
         assert!((a - b).abs() <= 1e-6 * a, "{id}: {a} vs {b}");
     }
 }
 
 #[test]
 fn pzt_rejects_a_radius_range_reaching_the_clamp() {
-    let text = std::fs::read_to_string(path("pzt_sizing.toml")).expect("read");
+    let text = std::fs::read_to_string(experiment_path("pzt_sizing.toml")).expect("read");
     let bad = text.replace(
         "radius_mm = { from = 1.0, to = 12.6, points = 59 }",
         "radius_mm = { from = 1.0, to = 12.7, points = 59 }",
@@ -144,8 +130,8 @@ fn pzt_rejects_a_radius_range_reaching_the_clamp() {
 
 #[test]
 fn demands_reproduce_the_paper_and_scale_with_wall_units() {
-    let exp = load("demands.toml");
-    let out = run(&exp);
+    let exp = load_experiment("demands.toml");
+    let out = run_study(&exp);
     for q in &out.quantities {
         if let Some(pass) = q.pass {
             assert!(
@@ -160,7 +146,7 @@ fn demands_reproduce_the_paper_and_scale_with_wall_units() {
     let v = s.friction_velocity;
     let wall = nu / v;
     let close = |id: &str, expected: f64| {
-        let got = value(&out, id);
+        let got = quantity_value(&out, id);
         assert!(
             (got - expected).abs() <= 1e-12 * expected.abs(),
             "{id}: {got} vs {expected}"
@@ -177,8 +163,8 @@ fn demands_reproduce_the_paper_and_scale_with_wall_units() {
     close("demands.actuations_per_s_per_m2", devices / (10.0 * period));
     close("demands.knudsen_at_10um", 0.065 / 10.0);
     // The cyclic reading misses the paper's "approximately 25 µs" and "almost 20 billion".
-    assert!(value(&out, "demands.burst_period_cyclic_us") < 5.0);
-    assert!(value(&out, "demands.actuations_cyclic_per_s_per_m2") > 1e11);
+    assert!(quantity_value(&out, "demands.burst_period_cyclic_us") < 5.0);
+    assert!(quantity_value(&out, "demands.actuations_cyclic_per_s_per_m2") > 1e11);
 
     // Kn = λ/D on the figure: slope −1 on log-log.
     let kn = &out.figures[0].panels[0].series[0].points;
@@ -188,21 +174,21 @@ fn demands_reproduce_the_paper_and_scale_with_wall_units() {
     // Halving v* doubles every length and quadruples every time.
     let mut slow = exp.clone();
     slow.file.demands.as_mut().expect("spec").friction_velocity = v / 2.0;
-    let slow = run(&slow);
+    let slow = run_study(&slow);
     for (id, factor) in [
         ("demands.max_orifice_diameter_um", 2.0),
         ("demands.streak_spacing_um", 2.0),
         ("demands.burst_period_us", 4.0),
         ("demands.devices_per_m2", 0.25),
     ] {
-        let ratio = value(&slow, id) / value(&out, id);
+        let ratio = quantity_value(&slow, id) / quantity_value(&out, id);
         assert!((ratio - factor).abs() < 1e-12, "{id}: ratio {ratio}");
     }
 }
 
 #[test]
 fn demands_reject_a_non_physical_flight() {
-    let text = std::fs::read_to_string(path("demands.toml")).expect("read");
+    let text = std::fs::read_to_string(experiment_path("demands.toml")).expect("read");
     let bad = text.replace("friction_velocity = 10.0", "friction_velocity = -10.0");
     assert_ne!(bad, text);
     let err = experiment::parse(&bad, Path::new("bad.toml")).expect_err("must be rejected");
@@ -214,7 +200,7 @@ fn demands_reject_a_non_physical_flight() {
 
 #[test]
 fn jet_response_peaks_sit_where_the_coupled_oscillators_put_them() {
-    let mut exp = load("frequency_response.toml");
+    let mut exp = load_experiment("frequency_response.toml");
     let s = exp
         .file
         .frequency_response
@@ -228,16 +214,16 @@ fn jet_response_peaks_sit_where_the_coupled_oscillators_put_them() {
     };
     s.periods = 4;
     s.peak_tolerance_hz = 2.0;
-    let out = run(&exp);
+    let out = run_study(&exp);
     assert!(out.warnings.is_empty(), "{:?}", out.warnings);
-    let jet = value(&out, "jet_response.jet_peak_hz");
-    let dia = value(&out, "jet_response.diaphragm_peak_hz");
-    let f_n = value(&out, "jet_response.plate_eigenfrequency_hz");
-    let f_h = value(&out, "jet_response.helmholtz_exact_hz");
-    let f13 = value(&out, "jet_response.helmholtz_eq13_hz");
+    let jet = quantity_value(&out, "jet_response.jet_peak_hz");
+    let dia = quantity_value(&out, "jet_response.diaphragm_peak_hz");
+    let f_n = quantity_value(&out, "jet_response.plate_eigenfrequency_hz");
+    let f_h = quantity_value(&out, "jet_response.helmholtz_exact_hz");
+    let f13 = quantity_value(&out, "jet_response.helmholtz_eq13_hz");
     let (lo, hi) = (
-        value(&out, "jet_response.lumped_lower_hz"),
-        value(&out, "jet_response.lumped_upper_hz"),
+        quantity_value(&out, "jet_response.lumped_lower_hz"),
+        quantity_value(&out, "jet_response.lumped_upper_hz"),
     );
     println!(
         "jet {jet} Hz, diaphragm {dia} Hz; f_n {f_n}, resonator {f_h} (Eq. 13 {f13}); lumped {lo}, {hi}"
@@ -249,11 +235,11 @@ fn jet_response_peaks_sit_where_the_coupled_oscillators_put_them() {
     // The lumped estimate places the two peaks to within 10 %.
     assert!((jet / lo - 1.0).abs() < 0.1 && (dia / hi - 1.0).abs() < 0.1);
     // The time-domain model approaches its linearisation.
-    let lin = value(&out, "jet_response.linear_jet_peak_hz");
+    let lin = quantity_value(&out, "jet_response.linear_jet_peak_hz");
     assert!((jet / lin - 1.0).abs() < 0.02, "{jet} vs linear {lin}");
     // ... and its remaining difference is nonlinear: it shrinks with the drive.
-    let full = value(&out, "jet_response.linearity_ratio");
-    let tenth = value(&out, "jet_response.linearity_ratio_tenth_drive");
+    let full = quantity_value(&out, "jet_response.linearity_ratio");
+    let tenth = quantity_value(&out, "jet_response.linearity_ratio_tenth_drive");
     assert!((tenth - 1.0).abs() < 0.01, "small-drive ratio {tenth}");
     assert!(
         (tenth - 1.0).abs() < (full - 1.0).abs(),

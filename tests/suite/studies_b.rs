@@ -5,25 +5,12 @@
 use microjet::closed_form::helmholtz::{oscillating_root, threshold_radius};
 use microjet::complex::Complex;
 use microjet::experiment::spec::RangeSpec;
-use microjet::experiment::{self, Experiment, NoProgress, StudyOutput};
+use microjet::experiment::{self, NoProgress, StudyOutput};
 use microjet::model::device::Device;
 use microjet::theory;
 use std::path::Path;
 
-fn load(file: &str) -> Experiment {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("experiments")
-        .join(file);
-    experiment::load(&path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn value(out: &StudyOutput, id: &str) -> f64 {
-    out.quantities
-        .iter()
-        .find(|q| q.id == id)
-        .unwrap_or_else(|| panic!("no quantity {id}"))
-        .value
-}
+use crate::support::{experiment_path, load_experiment, quantity_value};
 
 #[test]
 fn exact_resonator_threshold_is_a_fixed_fraction_of_eq20_and_bounds_the_oscillating_root() {
@@ -72,9 +59,9 @@ fn exact_resonator_threshold_is_a_fixed_fraction_of_eq20_and_bounds_the_oscillat
 
 #[test]
 fn fig5_step_response_reproduces_the_papers_observations() {
-    let exp = load("fig5_step_response.toml");
+    let exp = load_experiment("fig5_step_response.toml");
     let out = experiment::run(&exp, &NoProgress).unwrap();
-    let q = |name: &str| value(&out, &format!("fig5.{name}"));
+    let q = |name: &str| quantity_value(&out, &format!("fig5.{name}"));
     let tags = ["3_8", "5_8", "7_8", "9_8"];
     let peak: Vec<f64> = tags
         .iter()
@@ -170,7 +157,7 @@ fn fig5_step_response_reproduces_the_papers_observations() {
 
 /// Fig. 6 on a reduced grid: the coarse sweep brackets, bisection does the rest.
 fn reduced_fig6() -> StudyOutput {
-    let mut exp = load("fig6_helmholtz_threshold.toml");
+    let mut exp = load_experiment("fig6_helmholtz_threshold.toml");
     exp.file.grid.steps_per_period = 50;
     let s = exp.file.helmholtz_threshold.as_mut().unwrap();
     s.orifice_radius_um = RangeSpec {
@@ -191,7 +178,7 @@ fn reduced_fig6() -> StudyOutput {
 #[test]
 fn fig6_threshold_is_bisected_and_separated_into_its_causes() {
     let out = reduced_fig6();
-    let q = |name: &str| value(&out, &format!("fig6.{name}"));
+    let q = |name: &str| quantity_value(&out, &format!("fig6.{name}"));
     let (head, rigid, eq20, exact, eq17, coarse) = (
         q("helmholtz_threshold_um"),
         q("rigid_threshold_um"),
@@ -240,10 +227,7 @@ fn fig6_threshold_is_bisected_and_separated_into_its_causes() {
 
 #[test]
 fn invalid_criteria_and_drives_are_rejected_with_their_fields() {
-    let text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/fig6_helmholtz_threshold.toml"),
-    )
-    .unwrap();
+    let text = std::fs::read_to_string(experiment_path("fig6_helmholtz_threshold.toml")).unwrap();
     let bad = text
         .replace("criterion = 1e-5", "criterion = 1.5")
         .replace("waveform = \"step\"", "waveform = \"sine\"");
@@ -253,10 +237,7 @@ fn invalid_criteria_and_drives_are_rejected_with_their_fields() {
     assert!(err.contains("helmholtz_threshold.criterion"), "{err}");
     assert!(err.contains("drive.waveform"), "{err}");
 
-    let text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/fig5_step_response.toml"),
-    )
-    .unwrap();
+    let text = std::fs::read_to_string(experiment_path("fig5_step_response.toml")).unwrap();
     let bad = text
         .replace("puff_level = 0.5", "puff_level = 0.0")
         .replace("max_points = 2000", "max_points = 3");

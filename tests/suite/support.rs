@@ -1,7 +1,8 @@
-//! Small studies for the viewer and recording tests: Fig. 2 on a reduced grid (a real
-//! run) and a hand-made study of another kind whose results are written by hand, so
-//! that the sinks are tested on shapes (time axes, log axes, several panels, bands)
-//! the Fig. 2 study does not have.
+//! What the test modules share: the repository's experiment files (path, load, run,
+//! read a quantity), the observed order of convergence, and, for the viewer and
+//! recording tests, Fig. 2 on a reduced grid (a real run) and a hand-made study of
+//! another kind whose results are written by hand, so that the sinks are tested on
+//! shapes (time axes, log axes, several panels, bands) the Fig. 2 study does not have.
 #![allow(dead_code)]
 
 use microjet::experiment::{self, Experiment, NoProgress, StudyOutput};
@@ -10,13 +11,52 @@ use microjet::output::{Quantity, ResultsFile, StudyRecord};
 use microjet::pipeline;
 use std::path::{Path, PathBuf};
 
+/// A file of the repository's `experiments/`.
+pub fn experiment_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("experiments")
+        .join(name)
+}
+
+/// A repository experiment, loaded; a load error fails the test with its message.
+pub fn load_experiment(name: &str) -> Experiment {
+    experiment::load(&experiment_path(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// A study run without progress reporting; an error fails the test, naming the study.
+pub fn run_study(exp: &Experiment) -> StudyOutput {
+    experiment::run(exp, &NoProgress).unwrap_or_else(|e| panic!("{}: {e}", exp.file.id))
+}
+
+/// The value of the quantity `id` in a study's output.
+pub fn quantity_value(out: &StudyOutput, id: &str) -> f64 {
+    out.quantities
+        .iter()
+        .find(|q| q.id == id)
+        .unwrap_or_else(|| panic!("no quantity {id}"))
+        .value
+}
+
+/// Observed orders of convergence from errors at successive halvings of the step.
+pub fn observed_orders(errors: &[f64]) -> Vec<f64> {
+    errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect()
+}
+
+/// Prints the errors and their observed orders, and asserts each order is ≈ 2.
+pub fn assert_second_order(what: &str, errors: &[f64]) {
+    let p = observed_orders(errors);
+    println!("{what}: errors {errors:?}, observed orders {p:.3?}");
+    for o in &p {
+        assert!(
+            (1.8..=2.3).contains(o),
+            "{what}: observed order {o} not ≈ 2 ({errors:?})"
+        );
+    }
+}
+
 /// Fig. 2's experiment file with a grid small enough for a test in the dev profile.
 pub fn fig2_text(diaphragm_nodes: usize, points: usize) -> String {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/experiments/fig2_resonance.toml"
-    );
-    let mut exp = experiment::load(Path::new(path)).expect("fig2 loads");
+    let mut exp = load_experiment("fig2_resonance.toml");
     exp.file.grid.diaphragm_nodes = diaphragm_nodes;
     let spec = exp.file.resonance.as_mut().expect("resonance table");
     spec.sweep_hz.points = points;

@@ -27,6 +27,16 @@ fn harness(v: Viewer) -> Harness<'static, Viewer> {
         .build_ui_state(|ui, v: &mut Viewer| v.ui(ui), v)
 }
 
+/// The viewer on `p` with its first study (Fig. 2) selected.
+fn first_study_open(p: &Project) -> Harness<'static, Viewer> {
+    let mut h = harness(viewer(p));
+    h.run();
+    let entry = h.state().catalog().entries[0].clone();
+    h.get_by_label(&Viewer::list_label(&entry)).click();
+    h.run();
+    h
+}
+
 /// Steps the UI until `done` holds, sleeping between frames like a window would.
 fn wait_until(
     h: &mut Harness<'_, Viewer>,
@@ -125,11 +135,7 @@ fn edited_parameters_rerun_in_the_background() {
     let (p, studies) = support::project(true);
     let stored = studies[0].1.quantities[0].clone();
     assert_eq!(stored.id, "fig2.resonance_hz");
-    let mut h = harness(viewer(&p));
-    h.run();
-    let entry = h.state().catalog().entries[0].clone();
-    h.get_by_label(&Viewer::list_label(&entry)).click();
-    h.run();
+    let mut h = first_study_open(&p);
     // Fewer plate nodes move the resonance (the paper's 80 vs a coarse 12).
     h.get_by_label("diaphragm nodes N_d")
         .set_value_accesskit(12.0);
@@ -176,11 +182,7 @@ fn edited_parameters_rerun_in_the_background() {
 #[test]
 fn a_run_can_be_cancelled() {
     let (p, _) = support::project(true);
-    let mut h = harness(viewer(&p));
-    h.run();
-    let entry = h.state().catalog().entries[0].clone();
-    h.get_by_label(&Viewer::list_label(&entry)).click();
-    h.run();
+    let mut h = first_study_open(&p);
     // A long sweep, so that the cancel lands while it runs.
     h.get_by_label("sweep: points").set_value_accesskit(400.0);
     h.get_by_label("diaphragm nodes N_d")
@@ -203,11 +205,7 @@ fn a_run_can_be_cancelled() {
 #[test]
 fn invalid_parameters_say_why_and_cannot_run() {
     let (p, _) = support::project(true);
-    let mut h = harness(viewer(&p));
-    h.run();
-    let entry = h.state().catalog().entries[0].clone();
-    h.get_by_label(&Viewer::list_label(&entry)).click();
-    h.run();
+    let mut h = first_study_open(&p);
     h.get_by_label("diaphragm nodes N_d")
         .set_value_accesskit(2.0);
     h.run();
