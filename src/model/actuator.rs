@@ -2,12 +2,17 @@
 //!
 //! One step n → n+1 (Δt fixed):
 //! 1. the plate's unloaded response is formed once ([`PlateStepper::begin_step`]);
-//! 2. the end-of-step cavity pressure P is found by a predictor–corrector on the
-//!    scalar residual r(P) = kT·M(P)/V(P) − P: the predictor extrapolates P linearly,
-//!    each corrector evaluation runs the plate (affine in P, O(1)) and a trial orifice
-//!    step, and a secant update converges in 2–4 evaluations;
+//! 2. the end-of-step cavity pressure P solves P = P_eos(M(P)/V(P)) with
+//!    M(P) = M^n − Δt(ṁ^n + ṁ(P))/2: the plate's swept volume is affine in P (O(1) per
+//!    evaluation), and the orifice step is linearised in P about a predicted pressure
+//!    (quadratic extrapolation), with one factorisation and two solves
+//!    ([`Orifice::linearise`]). The scalar balance is then solved in closed form
+//!    ([`PressureBalance`]); only when its estimated linearisation error exceeds 1e-15 P_a
+//!    does the step relinearise about the new pressure (the corrector: a voltage step, the
+//!    first steps from rest). One orifice solve per step in steady operation, where the
+//!    secant iteration this replaced needed two;
 //! 3. the orifice and plate commit, M^{n+1} = M^n − Δt(ṁ^n + ṁ^{n+1})/2 and
-//!    P^{n+1} = kT·M^{n+1}/V^{n+1}.
+//!    P^{n+1} = P_eos(M^{n+1}/V^{n+1}).
 //!
 //! All three parts are second order in time, and mass is conserved to round-off.
 //!
@@ -19,7 +24,7 @@
 //! resonator of Eqs. 13–21).
 
 use crate::error::{ModelError, Result, require_grid, require_positive};
-use crate::model::cavity::CavityState;
+use crate::model::cavity::{CavityState, PressureBalance, density_of_pressure, density_slope};
 use crate::model::device::{Device, Warning};
 use crate::model::drive::Waveform;
 use crate::model::orifice::{Orifice, OrificeStepInput, outlet_velocity};
@@ -109,9 +114,12 @@ impl<F: FnMut(&Sample, &Actuator)> Observer for F {
     }
 }
 
-/// Tolerance of the pressure iteration, relative to ambient pressure.
-const PRESSURE_TOLERANCE: f64 = 1e-10;
-/// Corrector evaluations allowed per step before the step is declared diverged.
+/// Estimated linearisation error of the end-of-step pressure, relative to ambient
+/// pressure, above which a step relinearises the orifice about the new pressure: 1e-10 Pa
+/// at sea level, 1e5 times below the 1e-10 residual tolerance of the secant iteration this
+/// replaced, and about 7 ulps of the pressure itself.
+const LINEARISATION_TOLERANCE: f64 = 1e-15;
+/// Linearisations allowed per step before the step is declared diverged.
 const MAX_CORRECTIONS: usize = 30;
 
 /// Jet Mach number (on the isothermal sound speed) taken as runaway growth. The orifice
@@ -134,6 +142,8 @@ pub struct Actuator {
     steps: u64,
     evaluations: u64,
     warnings: Vec<Warning>,
+    /// π R_o², m².
+    orifice_area: f64,
 }
 
 impl Actuator {
@@ -169,7 +179,6 @@ impl Actuator {
             ..Sample::default()
         };
         Ok(Actuator {
-            device,
             config,
             plate,
             orifice,
@@ -181,6 +190,8 @@ impl Actuator {
             steps: 0,
             evaluations: 0,
             warnings,
+            orifice_area: std::f64::consts::PI * device.orifice.radius.powi(2),
+            device,
         })
     }
 
@@ -266,79 +277,16 @@ impl Actuator {
         let v_end = drive.voltage(t1);
         let v_mean = 0.5 * (v_start + v_end);
         let air = self.device.air;
-        let pa = air.ambient_pressure;
         let old = self.cavity;
         let rigid = self.config.environment == Environment::RigidDiaphragm;
         if !rigid {
             self.plate.begin_step();
         }
-        let (new_cavity, pressure_mean, mass_flow, inlet) = match self.orifice.as_mut() {
-            None => {
-                // Vacuum: both faces of the plate at ambient.
-                (old, 0.0, 0.0, 0.0)
-            }
-            Some(orifice) => {
-                let plate = &self.plate;
-                let rest_volume = self.rest_volume;
-                let m_flow0 = self.mass_flow;
-                let mut evaluate = |p_new: f64| {
-                    let pressure_mean = pa - 0.5 * (old.pressure + p_new);
-                    let swept = if rigid {
-                        0.0
-                    } else {
-                        plate.trial_swept_volume(pressure_mean, v_mean)
-                    };
-                    let volume = rest_volume - swept;
-                    let out = orifice.trial_step(&OrificeStepInput {
-                        inlet_pressure_old: old.pressure,
-                        inlet_pressure_new: p_new,
-                        inlet_density_old: old.density,
-                        inlet_density_new: p_new / air.kt(),
-                    });
-                    let mass = old.mass - 0.5 * dt * (m_flow0 + out.inlet_mass_flow);
-                    let state = CavityState::new(mass, volume, &air);
-                    (state.pressure - p_new, state, pressure_mean, out)
-                };
-                // Predictor: quadratic extrapolation of P; correctors: one fixed-point
-                // step, then secant updates on r(P), until |r| is below tolerance.
-                let (p_1, p_2) = self.previous_pressure;
-                let predicted = 3.0 * old.pressure - 3.0 * p_1 + p_2;
-                let mut p0 = predicted;
-                let mut eval0 = evaluate(p0);
-                let mut evaluations = 1;
-                let (mut p1, mut eval1) = (p0, eval0);
-                while eval1.0.abs() > PRESSURE_TOLERANCE * pa {
-                    if evaluations >= MAX_CORRECTIONS || !eval1.0.is_finite() {
-                        return Err(ModelError::Diverged {
-                            time: t1,
-                            what: format!(
-                                "cavity pressure iteration did not converge (residual {:e} Pa after {evaluations} evaluations)",
-                                eval1.0
-                            ),
-                        });
-                    }
-                    let slope = (eval1.0 - eval0.0) / (p1 - p0);
-                    let p2 = if evaluations > 1 && slope.is_finite() && slope != 0.0 {
-                        p1 - eval1.0 / slope
-                    } else {
-                        p1 + eval1.0
-                    };
-                    p0 = p1;
-                    eval0 = eval1;
-                    p1 = p2;
-                    eval1 = evaluate(p1);
-                    evaluations += 1;
-                }
-                self.evaluations += evaluations as u64;
-                let (_, state, pressure_mean, out) = eval1;
-                orifice.commit();
-                (
-                    state,
-                    pressure_mean,
-                    out.inlet_mass_flow,
-                    out.mean_inlet_velocity,
-                )
-            }
+        let (new_cavity, pressure_mean, mass_flow, inlet) = if self.orifice.is_some() {
+            self.balance_pressure(v_mean, t1)?
+        } else {
+            // Vacuum: both faces of the plate at ambient.
+            (old, 0.0, 0.0, 0.0)
         };
         if !rigid {
             self.plate.commit(pressure_mean, v_mean);
@@ -425,6 +373,79 @@ impl Actuator {
             mass_flow,
         };
         Ok(&self.sample)
+    }
+
+    /// The end-of-step cavity state of a coupled step: the orifice step linearised about
+    /// a predicted pressure (one factorisation, two solves), the scalar balance of
+    /// [`PressureBalance`] solved in closed form, and a relinearisation about the new
+    /// pressure only while the estimated linearisation error is above tolerance. Returns
+    /// the state, the step-mean net pressure on the plate, the mass flow and the mean inlet
+    /// velocity; commits the orifice.
+    fn balance_pressure(&mut self, v_mean: f64, t1: f64) -> Result<(CavityState, f64, f64, f64)> {
+        let air = self.device.air;
+        let pa = air.ambient_pressure;
+        let old = self.cavity;
+        let rigid = self.config.environment == Environment::RigidDiaphragm;
+        let (plate, orifice) = (&self.plate, self.orifice.as_mut().expect("an orifice"));
+        // V = V₀ − ΔV with ΔV affine in the step-mean net pressure P_a − (Pⁿ + x)/2.
+        let volume_slope = if rigid {
+            0.0
+        } else {
+            0.5 * plate.swept_volume_per_pressure()
+        };
+        // Predictor: quadratic extrapolation of P.
+        let (p_1, p_2) = self.previous_pressure;
+        let mut trial = 3.0 * old.pressure - 3.0 * p_1 + p_2;
+        for evaluation in 1..=MAX_CORRECTIONS {
+            let swept = if rigid {
+                0.0
+            } else {
+                plate.trial_swept_volume(pa - 0.5 * (old.pressure + trial), v_mean)
+            };
+            let linear = orifice.linearise(
+                &OrificeStepInput {
+                    inlet_pressure_old: old.pressure,
+                    inlet_pressure_new: trial,
+                    inlet_density_old: old.density,
+                    inlet_density_new: density_of_pressure(trial, &air),
+                },
+                density_slope(trial, &air),
+            );
+            let balance = PressureBalance {
+                trial_pressure: trial,
+                volume: self.rest_volume - swept,
+                volume_slope,
+                mean_velocity: linear.step.mean_inlet_velocity,
+                mean_velocity_slope: linear.mean_inlet_velocity_slope,
+                mass: old.mass,
+                mass_flow: self.mass_flow,
+                half_dt: 0.5 * self.config.dt,
+                orifice_area: self.orifice_area,
+            }
+            .solve(&air);
+            let change = balance.pressure_change;
+            if !(change.is_finite() && balance.state.pressure.is_finite()) {
+                break;
+            }
+            if balance.linearisation_error <= LINEARISATION_TOLERANCE * pa {
+                orifice.commit_linearised(change);
+                self.evaluations += evaluation as u64;
+                let x = trial + change;
+                return Ok((
+                    balance.state,
+                    pa - 0.5 * (old.pressure + x),
+                    balance.mass_flow,
+                    balance.mean_velocity,
+                ));
+            }
+            trial += change;
+        }
+        Err(ModelError::Diverged {
+            time: t1,
+            what: format!(
+                "cavity pressure iteration did not converge (predicted pressure {trial:e} Pa after {MAX_CORRECTIONS} evaluations)"
+            ),
+        })
     }
 
     /// Runs until `t_end` (s), calling `observer` after every step.

@@ -16,3 +16,4 @@ pub mod modal;
 pub mod orifice;
 pub mod plate;
 pub mod regime;
+pub mod tridiagonal;

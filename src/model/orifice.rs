@@ -21,18 +21,30 @@
 //!   (`u² ≈ (u^n)² + 2u^n Δu`), so one tridiagonal solve per step is second-order in time;
 //!   the time-dependent coefficients use the step averages of `ρ1` and `p1`, and
 //!   `∂ρ1/∂t = (ρ1_new − ρ1_old)/Δt` over the step;
-//! * the tridiagonal system is solved by the Thomas algorithm run from both ends towards
-//!   the middle, which halves its serial dependency chain (≈ 0.1 µs per step at N = 20).
-//!   The constant part of the matrix (the Laplacian stencil) is built once in
-//!   [`Orifice::new`] and all buffers are preallocated, so a step never allocates.
+//! * the tridiagonal system is solved from both ends towards the middle
+//!   ([`crate::model::tridiagonal`]), which halves its serial dependency chain. The
+//!   constant part of the matrix (the Laplacian stencil) is built once in [`Orifice::new`]
+//!   and all buffers are preallocated, so a step never allocates.
 //!
-//! The cavity model couples to this one by a predictor–corrector, so a step is split into
-//! [`Orifice::trial_step`] (repeatable, from the committed state) and [`Orifice::commit`].
+//! **Coupling.** The end-of-step inlet state comes from the cavity, which needs this step's
+//! mass flow: the coupled step ([`crate::model::actuator`]) solves for the end-of-step
+//! cavity pressure. [`Orifice::linearise`] gives the step at a trial pressure *and* the
+//! derivative of its mean velocity with respect to that pressure: the matrix is factored
+//! once, and the derivative of the solution, A⁻¹(f′ − A′Δu), is one more solve with the
+//! same factors (the matrix depends on the pressure only through ν, a and b, so A′Δu is a
+//! pointwise expression in Δu). The caller then solves the scalar pressure equation and
+//! commits the profile at the pressure it found ([`Orifice::commit_linearised`]), exact to
+//! second order in the distance from the trial pressure. [`Orifice::trial_step`] and
+//! [`Orifice::commit`] are the plain step at a given inlet state.
+//!
+//! The rows of the system (stencil, wall condition, compressibility terms) are written in
+//! one place, [`Orifice::fill_system`]; the wall node is not an unknown (no slip).
 
 use std::f64::consts::PI;
 
 use crate::error::{Result, require_grid, require_positive};
 use crate::model::air::Air;
+use crate::model::tridiagonal::Twisted;
 
 /// Smallest accepted grid: the axis node, one interior node and the wall node.
 pub const MIN_POINTS: usize = 3;
@@ -98,23 +110,63 @@ pub struct Orifice {
     mean_weights: Vec<f64>,
     /// Laplacian stencil times Δt/2, per unknown (length N−1), s·m⁻²: the constant part of
     /// the Crank–Nicolson matrix; a step only rescales it by the current ν = μ/ρ̄1. The
-    /// last row's upper entry is zero because the wall value is fixed.
+    /// first row's lower and the last row's upper entries are zero: the axis row has no
+    /// neighbour below and the wall value is fixed.
     lap_lower: Vec<f64>,
     lap_diag: Vec<f64>,
     lap_upper: Vec<f64>,
-    /// `lap_lower[j]·lap_upper[j−1]` (length N, zero at both ends): the off-diagonal product
-    /// the elimination needs, so a row's pivot costs one multiply-subtract and a division.
-    lap_product: Vec<f64>,
     /// Committed profile u1^n, m/s (length N, wall entry always 0).
     u: Vec<f64>,
-    /// Profile of the last trial step, m/s (length N).
-    u_trial: Vec<f64>,
-    /// Thomas-algorithm scratch: modified upper diagonal and right-hand side.
-    c_prime: Vec<f64>,
-    d_prime: Vec<f64>,
+    /// The Δ-form system of the last step and its factors.
+    system: Twisted,
+    /// Increment Δu of the last (trial or linearised) step, m/s (length N−1).
+    delta: Vec<f64>,
+    /// Derivative of Δu with respect to the end-of-step inlet pressure, m/s/Pa (length
+    /// N−1); valid after [`Orifice::linearise`].
+    slope: Vec<f64>,
     mean_committed: f64,
-    mean_trial: f64,
-    trial_pending: bool,
+    pending: Pending,
+}
+
+/// The step waiting for a commit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Pending {
+    None,
+    /// A trial step: `delta` holds its increment.
+    Trial {
+        mean: f64,
+    },
+    /// A linearised step: `delta` and `slope` hold its increment and derivative.
+    Linearised {
+        mean: f64,
+        mean_slope: f64,
+    },
+}
+
+/// A step linearised in the end-of-step inlet pressure (see [`Orifice::linearise`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct OrificeLinearisation {
+    /// The step at the trial inlet state.
+    pub step: OrificeStepOutput,
+    /// dŪ1/dp1 at the end of the step, along the given density–pressure relation, m/s/Pa.
+    pub mean_inlet_velocity_slope: f64,
+}
+
+/// Scalars of one step's Δ-form system, from the step's inlet state.
+#[derive(Debug, Clone, Copy)]
+struct StepCoefficients {
+    /// 1/ρ̄1, m³/kg (ρ̄1 the step mean of the inlet density).
+    inv_rho1: f64,
+    /// ∂ρ1/∂t over the step, kg/m³/s.
+    drho1_dt: f64,
+    /// ν = μ/ρ̄1, m²/s.
+    nu: f64,
+    /// Pressure-gradient source s = (p̄1 − p2)/(l ρ̄1), m/s².
+    source: f64,
+    /// Coefficient a of −a u² (Eq. 11's (ρ1/ρ2 − 1)/l), 1/m.
+    a: f64,
+    /// Coefficient b of +b u (Eq. 11's ∂ρ1/∂t/(2ρ2)), 1/s.
+    b: f64,
 }
 
 impl Orifice {
@@ -165,10 +217,6 @@ impl Orifice {
             lap_upper[j] = (1.0 + k) * half_dt_over_dr2;
         }
         lap_upper[m - 1] = 0.0;
-        let mut lap_product = vec![0.0; m + 1];
-        for j in 1..m {
-            lap_product[j] = lap_lower[j] * lap_upper[j - 1];
-        }
 
         Ok(Orifice {
             geometry,
@@ -184,14 +232,12 @@ impl Orifice {
             lap_lower,
             lap_diag,
             lap_upper,
-            lap_product,
             u: vec![0.0; n],
-            u_trial: vec![0.0; n],
-            c_prime: vec![0.0; m],
-            d_prime: vec![0.0; m],
+            system: Twisted::new(m),
+            delta: vec![0.0; m],
+            slope: vec![0.0; m],
             mean_committed: 0.0,
-            mean_trial: 0.0,
-            trial_pending: false,
+            pending: Pending::None,
         })
     }
 
@@ -212,146 +258,216 @@ impl Orifice {
     /// without committing, and returns the new mean inlet and outlet (Eq. 10) velocities and
     /// the mass flow. Calling it again replaces the previous trial; it does not allocate.
     pub fn trial_step(&mut self, input: &OrificeStepInput) -> OrificeStepOutput {
-        let dt = self.dt;
-        let half_dt = 0.5 * dt;
-        let p2 = self.air.ambient_pressure;
-        let inv_length = self.inv_length;
-        let inv_rho2 = self.inv_ambient_density;
+        let c = self.coefficients(input);
+        self.fill_system(&c);
+        self.system.factor_solve(&mut self.delta);
+        let mean = self.mean_after(&self.delta);
+        self.pending = Pending::Trial { mean };
+        self.output(input, &c, mean)
+    }
 
-        let rho1 = 0.5 * (input.inlet_density_old + input.inlet_density_new);
-        let inv_rho1 = 1.0 / rho1;
-        let p1 = 0.5 * (input.inlet_pressure_old + input.inlet_pressure_new);
-        let drho1_dt = (input.inlet_density_new - input.inlet_density_old) * self.inv_dt;
-
-        // F(u) = −a u² + b u + s + ν ∇²u, Eq. (11) solved for ∂u1/∂t. Reciprocals are
-        // precomputed: divisions are the slowest operations in a step.
-        let nu = self.viscosity * inv_rho1;
-        let s = (p1 - p2) * inv_length * inv_rho1;
-        let (a, b) = if self.compressible {
-            (
-                // (ρ1 − ρ2)/ρ2 rather than ρ1/ρ2 − 1: exactly zero when the densities agree.
-                (rho1 - self.air.ambient_density) * inv_rho2 * inv_length,
-                0.5 * drho1_dt * inv_rho2,
-            )
-        } else {
-            (0.0, 0.0)
-        };
-
-        let m = self.lap_diag.len();
-        let ll = &self.lap_lower[..m];
-        let ld = &self.lap_diag[..m];
-        let lu = &self.lap_upper[..m];
-        let lp = &self.lap_product[..=m];
-        let u = &self.u[..=m];
-        let cp = &mut self.c_prime[..m];
-        let dp = &mut self.d_prime[..m];
-        let nu2 = nu * nu;
-
-        let coeffs = RowCoefficients {
-            neg_nu: -nu,
-            two_nu: 2.0 * nu,
-            source_dt: s * dt,
-            b_dt: b * dt,
-            a_dt: a * dt,
-            diag0: 1.0 - half_dt * b,
-        };
-        let row = |j: usize| coeffs.row(ll, ld, lu, u, j);
-
-        // Thomas algorithm run from both ends towards the middle row k (a "twisted"
-        // factorisation): the same arithmetic as the one-way sweep, but the two halves form
-        // independent dependency chains that the CPU overlaps, and each row's serial chain
-        // is one multiply-subtract plus one division. Rows above k are eliminated downwards
-        // (x_j = d'_j − c'_j x_{j+1}), rows below k upwards (x_j = e'_j − a'_j x_{j−1});
-        // both store into c_prime/d_prime at their own indices.
-        let k = (m - 1) / 2;
-        let (mut q_top, mut d_top) = (0.0, 0.0); // 1/pivot and d' of the last top row
-        let (mut q_bot, mut e_bot) = (0.0, 0.0); // 1/pivot and e' of the last bottom row
-        for i in 0..k {
-            let j = i;
-            let (lower, diag, upper, rhs) = row(j);
-            let q = 1.0 / (diag - nu2 * lp[j] * q_top);
-            cp[j] = upper * q;
-            d_top = (rhs - lower * d_top) * q;
-            dp[j] = d_top;
-            q_top = q;
-
-            let j = m - 1 - i;
-            let (lower, diag, upper, rhs) = row(j);
-            let q = 1.0 / (diag - nu2 * lp[j + 1] * q_bot);
-            cp[j] = lower * q;
-            e_bot = (rhs - upper * e_bot) * q;
-            dp[j] = e_bot;
-            q_bot = q;
+    /// The step at the trial inlet state `input`, and the derivative of its mean inlet
+    /// velocity with respect to the end-of-step inlet pressure when the end-of-step inlet
+    /// density moves with it as dρ1/dp1 = `density_slope` (1/kT for an isothermal cavity).
+    /// One factorisation, two solves. Commit with [`Orifice::commit_linearised`].
+    pub fn linearise(
+        &mut self,
+        input: &OrificeStepInput,
+        density_slope: f64,
+    ) -> OrificeLinearisation {
+        let c = self.coefficients(input);
+        self.fill_system(&c);
+        self.system.factor_solve(&mut self.delta);
+        let mean = self.mean_after(&self.delta);
+        self.fill_slope_rhs(&c, density_slope);
+        self.system.solve(&mut self.slope);
+        let mean_slope = self.weighted_sum(&self.slope);
+        self.pending = Pending::Linearised { mean, mean_slope };
+        OrificeLinearisation {
+            step: self.output(input, &c, mean),
+            mean_inlet_velocity_slope: mean_slope,
         }
-        // With an even row count the bottom half has one row more.
-        for j in (k + 1..m - k).rev() {
-            let (lower, diag, upper, rhs) = row(j);
-            let q = 1.0 / (diag - nu2 * lp[j + 1] * q_bot);
-            cp[j] = lower * q;
-            e_bot = (rhs - upper * e_bot) * q;
-            dp[j] = e_bot;
-            q_bot = q;
-        }
+    }
 
-        // Middle row: substitute both neighbours' elimination relations. k + 1 < m always
-        // holds; with m = 2 there is no row above (k = 0), whose zeroed state then
-        // contributes nothing (and lap_lower[0] = 0 anyway).
-        let (lower, diag, upper, rhs) = row(k);
-        let c_above = if k > 0 { cp[k - 1] } else { 0.0 };
-        let a_below = cp[k + 1];
-        let x_mid =
-            (rhs - lower * d_top - upper * e_bot) / (diag - lower * c_above - upper * a_below);
-
-        // Back substitution outwards from the middle, accumulating the cross-section mean.
-        let ut = &mut self.u_trial[..=m];
-        let w = &self.mean_weights[..=m];
-        ut[m] = 0.0;
-        let v = u[k] + x_mid;
-        ut[k] = v;
-        let mut mean_top = w[k] * v;
-        let mut mean_bot = 0.0;
-        let (mut x_top, mut x_bot) = (x_mid, x_mid);
-        for i in 1..=k {
-            let j = k - i;
-            x_top = dp[j] - cp[j] * x_top;
-            let v = u[j] + x_top;
-            ut[j] = v;
-            mean_top += w[j] * v;
-
-            let j = k + i;
-            x_bot = dp[j] - cp[j] * x_bot;
-            let v = u[j] + x_bot;
-            ut[j] = v;
-            mean_bot += w[j] * v;
+    /// Accepts the last linearised step at an end-of-step inlet pressure `pressure_change`
+    /// (Pa) from the trial one: u ← u + Δu + `pressure_change`·∂Δu/∂p1. The committed mean
+    /// is the linearised one, Ū1 + `pressure_change`·dŪ1/dp1, the value the caller's mass
+    /// balance used. After a plain [`Orifice::trial_step`] only a zero change is meaningful
+    /// (any other is ignored); without a pending step it does nothing.
+    pub fn commit_linearised(&mut self, pressure_change: f64) {
+        let m = self.delta.len();
+        let (u, delta) = (&mut self.u[..m], &self.delta[..m]);
+        match self.pending {
+            Pending::None => return,
+            Pending::Trial { mean } => {
+                debug_assert!(pressure_change == 0.0, "a trial step has no slope");
+                for (u, d) in u.iter_mut().zip(delta) {
+                    *u += d;
+                }
+                self.mean_committed = mean;
+            }
+            Pending::Linearised { mean, mean_slope } => {
+                let slope = &self.slope[..m];
+                for ((u, d), s) in u.iter_mut().zip(delta).zip(slope) {
+                    *u += d + pressure_change * s;
+                }
+                self.mean_committed = mean + pressure_change * mean_slope;
+            }
         }
-        for j in 2 * k + 1..m {
-            x_bot = dp[j] - cp[j] * x_bot;
-            let v = u[j] + x_bot;
-            ut[j] = v;
-            mean_bot += w[j] * v;
-        }
-        let mean = mean_top + mean_bot;
-        self.mean_trial = mean;
-        self.trial_pending = true;
-
-        let rho1_new = input.inlet_density_new;
-        let area = PI * self.geometry.radius * self.geometry.radius;
-        OrificeStepOutput {
-            mean_inlet_velocity: mean,
-            // Eq. (10) with the precomputed 1/ρ2 (same expression as `outlet_velocity`).
-            mean_outlet_velocity: (rho1_new * mean - 0.5 * self.geometry.length * drho1_dt)
-                * inv_rho2,
-            inlet_mass_flow: rho1_new * area * mean,
-        }
+        self.pending = Pending::None;
     }
 
     /// Accepts the last trial step as the new committed state. Without a trial step since the
     /// last commit (or reset) it does nothing, so a doubled call cannot advance twice.
     pub fn commit(&mut self) {
-        if self.trial_pending {
-            std::mem::swap(&mut self.u, &mut self.u_trial);
-            self.mean_committed = self.mean_trial;
-            self.trial_pending = false;
+        self.commit_linearised(0.0);
+    }
+
+    /// The step's scalars from its inlet state.
+    #[inline(always)]
+    fn coefficients(&self, input: &OrificeStepInput) -> StepCoefficients {
+        let rho1 = 0.5 * (input.inlet_density_old + input.inlet_density_new);
+        let inv_rho1 = 1.0 / rho1;
+        let p1 = 0.5 * (input.inlet_pressure_old + input.inlet_pressure_new);
+        let drho1_dt = (input.inlet_density_new - input.inlet_density_old) * self.inv_dt;
+        // F(u) = −a u² + b u + s + ν ∇²u, Eq. (11) solved for ∂u1/∂t. Reciprocals are
+        // precomputed: divisions are the slowest operations in a step.
+        let (a, b) = if self.compressible {
+            (
+                // (ρ1 − ρ2)/ρ2 rather than ρ1/ρ2 − 1: exactly zero when the densities agree.
+                (rho1 - self.air.ambient_density) * self.inv_ambient_density * self.inv_length,
+                0.5 * drho1_dt * self.inv_ambient_density,
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        StepCoefficients {
+            inv_rho1,
+            drho1_dt,
+            nu: self.viscosity * inv_rho1,
+            source: (p1 - self.air.ambient_pressure) * self.inv_length * inv_rho1,
+            a,
+            b,
+        }
+    }
+
+    /// Writes the Δ-form system `[I − (Δt/2) J] Δu = Δt F(u^n)` of the step, where
+    /// `F(u) = −a u² + b u + s + ν∇²u` is Eq. (11) solved for `∂u1/∂t` and
+    /// `J = ν∇² + diag(b − 2a u^n)` its Jacobian: matrix rows into `system`, right-hand side
+    /// into `delta`. The wall value `u_m` is zero at both levels, so its column drops out.
+    #[inline(always)]
+    fn fill_system(&mut self, c: &StepCoefficients) {
+        let dt = self.dt;
+        let m = self.delta.len();
+        let (ll, ld, lu) = (
+            &self.lap_lower[..m],
+            &self.lap_diag[..m],
+            &self.lap_upper[..m],
+        );
+        let u = &self.u[..=m];
+        let (lower, diag, upper) = (
+            &mut self.system.lower[..m],
+            &mut self.system.diag[..m],
+            &mut self.system.upper[..m],
+        );
+        let rhs = &mut self.delta[..m];
+        let (neg_nu, two_nu) = (-c.nu, 2.0 * c.nu);
+        let (source_dt, b_dt, a_dt) = (c.source * dt, c.b * dt, c.a * dt);
+        // 1 − b·Δt/2, the part of the diagonal shared by all rows.
+        let diag0 = 1.0 - 0.5 * dt * c.b;
+        for j in 0..m {
+            let uj = u[j];
+            // lap_lower[0] = 0: the axis row's "lower" neighbour is never used.
+            let below = if j > 0 { u[j - 1] } else { 0.0 };
+            let lap = ll[j] * below + ld[j] * uj + lu[j] * u[j + 1];
+            // Δt·F(u^n) = 2ν·(Δt/2)∇²u + Δt·(s + b u − a u²).
+            rhs[j] = two_nu * lap + (source_dt + uj * (b_dt - a_dt * uj));
+            // 1 − (Δt/2)(ν∇²|_jj + b − 2a u_j).
+            diag[j] = diag0 + neg_nu * ld[j] + a_dt * uj;
+            lower[j] = neg_nu * ll[j];
+            upper[j] = neg_nu * lu[j];
+        }
+    }
+
+    /// Writes into `slope` the right-hand side f′ − A′Δu whose solution is ∂Δu/∂p1.
+    ///
+    /// The matrix is A = αI + νL + aΔt·diag(u^n) (α = 1 − bΔt/2, L the stencil), so with
+    /// κ = ν′/ν, A′ = κA + (α′ − κα)I + (a′ − κa)Δt·diag(u^n), and since AΔu = f,
+    /// f′ − A′Δu = (f′ − κf) − (α′ − κα)Δu − (a′ − κa)Δt·u∘Δu, where the stencil terms of
+    /// f′ − κf cancel: it is Δt[(s′ − κs) + (b′ − κb)u − (a′ − κa)u²], pointwise.
+    #[inline(always)]
+    fn fill_slope_rhs(&mut self, c: &StepCoefficients, density_slope: f64) {
+        let dt = self.dt;
+        // Derivatives along dp1_new = 1, dρ1_new = density_slope: ρ̄1′ = density_slope/2,
+        // p̄1′ = 1/2, so κ = −ρ̄1′/ρ̄1 and s′ − κs = p̄1′/(l ρ̄1).
+        let kappa = -0.5 * density_slope * c.inv_rho1;
+        let source_term = 0.5 * self.inv_length * c.inv_rho1;
+        let (beta_b, beta_a, alpha_term) = if self.compressible {
+            let b_slope = 0.5 * density_slope * self.inv_dt * self.inv_ambient_density;
+            let a_slope = 0.5 * density_slope * self.inv_ambient_density * self.inv_length;
+            let alpha = 1.0 - 0.5 * dt * c.b;
+            (
+                b_slope - kappa * c.b,
+                a_slope - kappa * c.a,
+                -0.5 * dt * b_slope - kappa * alpha,
+            )
+        } else {
+            (0.0, 0.0, -kappa)
+        };
+        let m = self.delta.len();
+        let (u, delta, g) = (&self.u[..m], &self.delta[..m], &mut self.slope[..m]);
+        let (source_dt, b_dt, a_dt) = (source_term * dt, beta_b * dt, beta_a * dt);
+        for j in 0..m {
+            let (uj, dj) = (u[j], delta[j]);
+            g[j] = source_dt + uj * (b_dt - a_dt * (uj + dj)) - alpha_term * dj;
+        }
+    }
+
+    /// Cross-section mean of the profile u^n + `increment` (the wall entry is zero).
+    #[inline(always)]
+    fn mean_after(&self, increment: &[f64]) -> f64 {
+        let m = self.delta.len();
+        let (u, w, d) = (&self.u[..m], &self.mean_weights[..m], &increment[..m]);
+        // Four partial sums: one running sum would be a chain of m dependent additions.
+        let mut acc = [0.0; 4];
+        for ((w, u), d) in w.chunks(4).zip(u.chunks(4)).zip(d.chunks(4)) {
+            for i in 0..w.len() {
+                acc[i] += w[i] * (u[i] + d[i]);
+            }
+        }
+        (acc[0] + acc[1]) + (acc[2] + acc[3])
+    }
+
+    /// Σ w_j v_j over the unknowns: the cross-section mean of an increment.
+    #[inline(always)]
+    fn weighted_sum(&self, v: &[f64]) -> f64 {
+        let m = self.delta.len();
+        let (w, v) = (&self.mean_weights[..m], &v[..m]);
+        let mut acc = [0.0; 4];
+        for (w, v) in w.chunks(4).zip(v.chunks(4)) {
+            for i in 0..w.len() {
+                acc[i] += w[i] * v[i];
+            }
+        }
+        (acc[0] + acc[1]) + (acc[2] + acc[3])
+    }
+
+    /// Mean velocities and mass flow of a step with new mean inlet velocity `mean`.
+    #[inline(always)]
+    fn output(
+        &self,
+        input: &OrificeStepInput,
+        c: &StepCoefficients,
+        mean: f64,
+    ) -> OrificeStepOutput {
+        let rho1_new = input.inlet_density_new;
+        let area = PI * self.geometry.radius * self.geometry.radius;
+        OrificeStepOutput {
+            mean_inlet_velocity: mean,
+            // Eq. (10) with the precomputed 1/ρ2 (same expression as `outlet_velocity`).
+            mean_outlet_velocity: (rho1_new * mean - 0.5 * self.geometry.length * c.drho1_dt)
+                * self.inv_ambient_density,
+            inlet_mass_flow: rho1_new * area * mean,
         }
     }
 
@@ -373,10 +489,8 @@ impl Orifice {
     /// Returns the flow to rest and discards any pending trial step.
     pub fn reset(&mut self) {
         self.u.fill(0.0);
-        self.u_trial.fill(0.0);
         self.mean_committed = 0.0;
-        self.mean_trial = 0.0;
-        self.trial_pending = false;
+        self.pending = Pending::None;
     }
 
     /// Orifice dimensions.
@@ -403,40 +517,6 @@ impl Orifice {
     /// the continuum model (no slip) holds for Kn < 0.01.
     pub fn knudsen_number(&self) -> f64 {
         self.air.mean_free_path / (2.0 * self.geometry.radius)
-    }
-}
-
-/// Per-step scalars of the Δ-form system `[I − (Δt/2) J] Δu = Δt F(u^n)`, where
-/// `F(u) = −a u² + b u + s + ν∇²u` is Eq. (11) solved for `∂u1/∂t` and
-/// `J = ν∇² + diag(b − 2a u^n)` its Jacobian; folded so each row needs few operations.
-struct RowCoefficients {
-    /// −ν.
-    neg_nu: f64,
-    /// 2ν (the stencil already carries Δt/2).
-    two_nu: f64,
-    /// s·Δt.
-    source_dt: f64,
-    /// b·Δt.
-    b_dt: f64,
-    /// a·Δt.
-    a_dt: f64,
-    /// 1 − b·Δt/2, the part of the diagonal shared by all rows.
-    diag0: f64,
-}
-
-impl RowCoefficients {
-    /// Row `j`: (lower, diagonal, upper, right-hand side). The wall value `u_m` is zero at
-    /// both levels, so its column drops out; `lap_lower[0] = 0`, so the clamped `u[j − 1]`
-    /// at `j = 0` is never used. Forced inline: as a call it spills the solver state.
-    #[inline(always)]
-    fn row(&self, ll: &[f64], ld: &[f64], lu: &[f64], u: &[f64], j: usize) -> (f64, f64, f64, f64) {
-        let uj = u[j];
-        let lap = ll[j] * u[j.saturating_sub(1)] + ld[j] * uj + lu[j] * u[j + 1];
-        // Δt·F(u^n) = 2ν·(Δt/2)∇²u + Δt·(s + b u − a u²).
-        let rhs = self.two_nu * lap + (self.source_dt + uj * (self.b_dt - self.a_dt * uj));
-        // 1 − (Δt/2)(ν∇²|_jj + b − 2a u_j).
-        let diag = self.diag0 + self.neg_nu * ld[j] + self.a_dt * uj;
-        (self.neg_nu * ll[j], diag, self.neg_nu * lu[j], rhs)
     }
 }
 

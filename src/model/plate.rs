@@ -502,6 +502,11 @@ impl PlateStepper {
         self.free_volume + pressure * self.pressure_volume + voltage * self.voltage_volume
     }
 
+    /// d(swept volume)/d(step-mean pressure) of [`Self::trial_swept_volume`], m³/Pa.
+    pub fn swept_volume_per_pressure(&self) -> f64 {
+        self.pressure_volume
+    }
+
     /// Ends the step with the final step-mean pressure and voltage.
     pub fn commit(&mut self, pressure: f64, voltage: f64) {
         let two_over_dt = 2.0 / self.dt;

@@ -7,6 +7,7 @@
 
 mod bad_experiments;
 mod coupled;
+mod coupling_oracle;
 mod design;
 mod interrupt;
 mod orifice;
