@@ -238,7 +238,7 @@ impl Actuator {
     /// Deflection profile: (node radii, w) including the clamped edge, m.
     pub fn deflection_profile(&self) -> (Vec<f64>, Vec<f64>) {
         let r = self.plate.plate().grid().nodes.clone();
-        let mut w = self.plate.deflection().to_vec();
+        let mut w = self.plate.deflection();
         w.push(0.0);
         (r, w)
     }
@@ -300,13 +300,18 @@ impl Actuator {
                 ),
             });
         }
-        let w = self.plate.deflection();
+        // ∫w dA is kept in O(1) per step by the plate (the same trapezoidal identity as the
+        // state), and equals the cavity's own ΔV to round-off.
         let swept = if rigid {
             0.0
         } else {
-            self.plate.plate().swept_volume(w)
+            self.plate.swept_volume()
         };
-        let centre = if rigid { 0.0 } else { w[0] };
+        let centre = if rigid {
+            0.0
+        } else {
+            self.plate.centre_deflection()
+        };
         let swept_rate = if rigid {
             0.0
         } else {

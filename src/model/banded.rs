@@ -128,19 +128,35 @@ impl SymPenta {
             }
         }
         let inv_d = d.iter().map(|x| 1.0 / x).collect();
-        Ok(LdlPenta { inv_d, l1, l2 })
+        Ok(LdlPenta { d, inv_d, l1, l2 })
     }
 }
 
 /// LDLᵀ factors of a [`SymPenta`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct LdlPenta {
+    d: Vec<f64>,
     inv_d: Vec<f64>,
     l1: Vec<f64>,
     l2: Vec<f64>,
 }
 
 impl LdlPenta {
+    /// L[i][i−1] of each row (zero for row 0).
+    pub fn l1(&self) -> &[f64] {
+        &self.l1
+    }
+
+    /// L[i][i−2] of each row (zero for rows 0 and 1).
+    pub fn l2(&self) -> &[f64] {
+        &self.l2
+    }
+
+    /// The pivots D_i.
+    pub fn pivots(&self) -> &[f64] {
+        &self.d
+    }
+
     /// Solves A·x = b in place (`x` holds b on entry).
     ///
     /// The substitutions are serial recurrences: the two latest unknowns are carried in

@@ -1,182 +1,187 @@
 //! Tridiagonal systems solved from both ends towards a middle row (a "twisted"
-//! factorisation), keeping the factors for further right-hand sides.
+//! factorisation), with the two halves in the lanes of [`Lanes`] and the factors kept for
+//! further right-hand sides.
 //!
 //! Gaussian elimination runs downwards over the rows above the middle row k and upwards
 //! over the rows below it; row k then takes both neighbours' elimination relations, and
 //! back substitution runs outwards. The arithmetic is that of the Thomas algorithm, but
-//! the two halves are independent dependency chains that the CPU overlaps, so a solve's
-//! latency is that of m/2 rows, not m. A step of the orifice solves one system for two
-//! right-hand sides, the second of which depends on the first solution
-//! ([`crate::model::orifice`]): [`Twisted::factor_solve`] factors and solves the first,
-//! [`Twisted::solve`] reuses the factors (no division) for the second.
+//! the two halves are independent dependency chains, so a solve's latency is that of m/2
+//! rows, not m; and the rows are stored in pairs (row j of the top half with row m−1−j of
+//! the bottom half, see [`PairLayout`]) so that one two-wide instruction advances both.
+//!
+//! A step of the orifice solves one system for two right-hand sides, the second of which
+//! depends on the first solution ([`crate::model::orifice`]). So the three phases are
+//! separate calls that take the rows and visit the solution through closures, which the
+//! compiler inlines into one loop each: [`Twisted::factor_eliminate`] builds each pair of
+//! rows as it eliminates it (the matrix is never stored), [`Twisted::eliminate`] reuses the
+//! factors for another right-hand side (no division), and [`Twisted::substitute`]
+//! back-substitutes and hands every pair of unknowns to the caller as it is found, so
+//! that whatever the caller computes from the solution happens in the same pass.
 //!
 //! Like the Thomas algorithm this does not pivot; it is stable for the diagonally dominant
 //! matrices of implicit diffusion. A zero pivot gives non-finite values, never a panic.
 
-/// A tridiagonal matrix of m rows and the factors of its twisted factorisation.
+use crate::model::lanes::Lanes;
+
+/// Where the rows of an m-row system live: the middle row k = ⌊(m−1)/2⌋ alone, and
+/// P = m−1−k pairs, pair p holding top row p − t and bottom row m−1−p (t = P − k is 1 when
+/// m is even: the top lane of pair 0 is then a padding row that couples to nothing).
+/// Pair 0 is at the ends of the matrix, pair P−1 next to the middle row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PairLayout {
+    /// Rows m.
+    pub rows: usize,
+    /// Middle row k.
+    pub middle: usize,
+    /// Pairs P.
+    pub pairs: usize,
+    /// Padding rows at the start of the top lane (0 or 1).
+    top_offset: usize,
+}
+
+impl PairLayout {
+    /// The layout of an m-row system (m ≥ 1).
+    pub fn new(m: usize) -> PairLayout {
+        assert!(m >= 1, "a tridiagonal system needs at least one row");
+        let middle = (m - 1) / 2;
+        let pairs = m - 1 - middle;
+        PairLayout {
+            rows: m,
+            middle,
+            pairs,
+            top_offset: pairs - middle,
+        }
+    }
+
+    /// The rows of pair `p`: the top one (None for the padding row) and the bottom one.
+    pub fn rows_of(&self, p: usize) -> (Option<usize>, usize) {
+        (p.checked_sub(self.top_offset), self.rows - 1 - p)
+    }
+}
+
+/// Two rows of a system, one per lane: the entries towards the previous pair (nearer the
+/// ends of the matrix) and towards the next pair (nearer the middle; for the last pair,
+/// the middle row), the diagonal, the right-hand side, and `coupling`, the product of
+/// this pair's entry towards the previous pair with the previous pair's entry towards
+/// this one (zero for pair 0), which callers with constant off-diagonals precompute.
+/// A padding row is (0, 1, 0, 0, coupling 0).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PairRows {
+    /// Entries towards the previous pair.
+    pub toward_end: Lanes,
+    /// Diagonal entries.
+    pub diag: Lanes,
+    /// Entries towards the next pair.
+    pub toward_middle: Lanes,
+    /// `toward_end` times the previous pair's `toward_middle`.
+    pub coupling: Lanes,
+    /// Right-hand sides.
+    pub rhs: Lanes,
+}
+
+/// The middle row: entries towards the row above (top lane of the last pair) and below
+/// (its bottom lane), the diagonal and the right-hand side.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct MiddleRow {
+    /// Entry towards the row above (zero for m = 1 or 2).
+    pub above: f64,
+    /// Diagonal entry.
+    pub diag: f64,
+    /// Entry towards the row below (zero for m = 1).
+    pub below: f64,
+    /// Right-hand side.
+    pub rhs: f64,
+}
+
+/// The factors of a twisted factorisation.
 #[derive(Debug, Clone)]
 pub struct Twisted {
-    /// Sub-diagonal: `lower[j]` = A[j][j−1] (`lower[0]` is ignored).
-    pub lower: Vec<f64>,
-    /// Diagonal.
-    pub diag: Vec<f64>,
-    /// Super-diagonal: `upper[j]` = A[j][j+1] (`upper[m−1]` is ignored).
-    pub upper: Vec<f64>,
-    /// Reciprocal pivot of each row.
-    inv_pivot: Vec<f64>,
-    /// Coefficient of the already eliminated neighbour (the one nearer the ends) over the
-    /// pivot; at the middle row, that of the row above.
-    behind: Vec<f64>,
-    /// Coefficient of the neighbour nearer the middle over the pivot; at the middle row,
-    /// that of the row below.
-    ahead: Vec<f64>,
+    layout: PairLayout,
+    /// Per pair: reciprocal pivots, entries towards the previous pair over the pivots,
+    /// entries towards the next pair over the pivots.
+    factors: Vec<[Lanes; 3]>,
+    /// The middle row's reciprocal pivot and its entries above and below over it.
+    middle: [f64; 3],
 }
 
 impl Twisted {
-    /// An m×m system (m ≥ 1), all zero.
+    /// Room for an m-row system (m ≥ 1).
     pub fn new(m: usize) -> Twisted {
-        assert!(m >= 1, "a tridiagonal system needs at least one row");
+        let layout = PairLayout::new(m);
         Twisted {
-            lower: vec![0.0; m],
-            diag: vec![0.0; m],
-            upper: vec![0.0; m],
-            inv_pivot: vec![0.0; m],
-            behind: vec![0.0; m],
-            ahead: vec![0.0; m],
+            layout,
+            factors: vec![[Lanes::default(); 3]; layout.pairs],
+            middle: [0.0; 3],
         }
     }
 
-    /// Number of rows m.
-    pub fn len(&self) -> usize {
-        self.diag.len()
+    /// The row layout.
+    pub fn layout(&self) -> PairLayout {
+        self.layout
     }
 
-    /// Never true: a system has at least one row.
-    pub fn is_empty(&self) -> bool {
-        self.diag.is_empty()
-    }
-
-    /// The middle row k; rows 0..k are eliminated downwards, rows k+1..m upwards (one
-    /// more of those when m is even).
-    fn middle(m: usize) -> usize {
-        (m - 1) / 2
-    }
-
-    /// Factors the matrix held in `lower`, `diag`, `upper` (with `lower[0]` and
-    /// `upper[m−1]` zero) and solves A·x = b in place (`x` holds b on entry, length m).
-    pub fn factor_solve(&mut self, x: &mut [f64]) {
-        let m = self.diag.len();
-        let k = Twisted::middle(m);
-        let (lo, di, up) = (&self.lower[..m], &self.diag[..m], &self.upper[..m]);
-        let (q, behind, ahead) = (
-            &mut self.inv_pivot[..m],
-            &mut self.behind[..m],
-            &mut self.ahead[..m],
-        );
-        let x = &mut x[..m];
-        debug_assert!(lo[0] == 0.0 && up[m - 1] == 0.0);
-        // Each half carries its last row in registers. The pivot d_j − (l_j u_{j−1})/p_{j−1}
-        // has its product formed off the serial chain, which is then one
-        // multiply-subtract and a division per row.
-        let mut top = Eliminated::default();
-        let mut bottom = Eliminated::default();
-        for j in 0..k {
-            top = top.next(lo[j], di[j], up[j], x[j]);
-            (q[j], behind[j], ahead[j], x[j]) = (top.q, top.behind, top.ahead, top.x);
-            let i = m - 1 - j;
-            bottom = bottom.next(up[i], di[i], lo[i], x[i]);
-            (q[i], behind[i], ahead[i], x[i]) = (bottom.q, bottom.behind, bottom.ahead, bottom.x);
-        }
-        if m - 1 - k > k {
-            // The bottom half's extra row (m even), next to the middle.
-            let i = k + 1;
-            bottom = bottom.next(up[i], di[i], lo[i], x[i]);
-            (q[i], behind[i], ahead[i], x[i]) = (bottom.q, bottom.behind, bottom.ahead, bottom.x);
-        }
-        // Middle row k: both neighbours substituted by their elimination relations
-        // (lower[0] = 0 and upper[m−1] = 0 make the missing ones vanish).
-        let p = 1.0 / (di[k] - lo[k] * top.ahead - up[k] * bottom.ahead);
-        q[k] = p;
-        behind[k] = lo[k] * p;
-        ahead[k] = up[k] * p;
-        x[k] = x[k] * p - behind[k] * top.x - ahead[k] * bottom.x;
-        Twisted::substitute_outwards(ahead, x, k);
-    }
-
-    /// Solves A·x = b in place with the factors of the last [`Twisted::factor_solve`].
-    pub fn solve(&self, x: &mut [f64]) {
-        let m = self.diag.len();
-        let k = Twisted::middle(m);
-        let (q, behind, ahead) = (&self.inv_pivot[..m], &self.behind[..m], &self.ahead[..m]);
-        let x = &mut x[..m];
-        let (mut x_top, mut x_bot) = (0.0, 0.0);
-        for j in 0..k {
-            x_top = x[j] * q[j] - behind[j] * x_top;
-            x[j] = x_top;
-            let i = m - 1 - j;
-            x_bot = x[i] * q[i] - behind[i] * x_bot;
-            x[i] = x_bot;
-        }
-        if m - 1 - k > k {
-            let i = k + 1;
-            x_bot = x[i] * q[i] - behind[i] * x_bot;
-            x[i] = x_bot;
-        }
-        x[k] = x[k] * q[k] - behind[k] * x_top - ahead[k] * x_bot;
-        Twisted::substitute_outwards(ahead, x, k);
-    }
-
-    /// Back substitution from the middle row outwards: x_j −= ahead_j · x_(neighbour
-    /// nearer the middle), both halves together.
-    fn substitute_outwards(ahead: &[f64], x: &mut [f64], k: usize) {
-        let m = x.len();
-        let ahead = &ahead[..m];
-        let (mut x_top, mut x_bot) = (x[k], x[k]);
-        for i in 1..=k {
-            let j = k - i;
-            x_top = x[j] - ahead[j] * x_top;
-            x[j] = x_top;
-            let j = k + i;
-            x_bot = x[j] - ahead[j] * x_bot;
-            x[j] = x_bot;
-        }
-        for j in 2 * k + 1..m {
-            x_bot = x[j] - ahead[j] * x_bot;
-            x[j] = x_bot;
-        }
-    }
-}
-
-/// The last eliminated row of one half: what the next row of that half needs.
-#[derive(Debug, Clone, Copy, Default)]
-struct Eliminated {
-    /// Reciprocal pivot.
-    q: f64,
-    /// Coefficient of the row behind (already eliminated) over the pivot.
-    behind: f64,
-    /// Coefficient of the row ahead (towards the middle) over the pivot.
-    ahead: f64,
-    /// The matrix entry towards the row ahead, for the next row's pivot.
-    entry_ahead: f64,
-    /// Eliminated right-hand side.
-    x: f64,
-}
-
-impl Eliminated {
-    /// Eliminates the next row, given its entry towards this (previous) row, its
-    /// diagonal, its entry towards the middle and its right-hand side. Zero state
-    /// before a half's first row makes that row's pivot its diagonal.
+    /// Factors the matrix whose pairs of rows are `rows` (pair 0 first; an iterator, so
+    /// that the caller's row builder is inlined into the elimination loop and reads its
+    /// data without index checks) and whose middle row is `middle`, and eliminates the
+    /// right-hand side into `x` (length P); returns the middle row's solution. Finish with
+    /// [`Twisted::substitute`].
     #[inline(always)]
-    fn next(self, toward_previous: f64, diag: f64, toward_middle: f64, rhs: f64) -> Eliminated {
-        let product = toward_previous * self.entry_ahead;
-        let q = 1.0 / (diag - product * self.q);
-        let behind = toward_previous * q;
-        Eliminated {
-            q,
-            behind,
-            ahead: toward_middle * q,
-            entry_ahead: toward_middle,
-            x: rhs * q - behind * self.x,
+    pub fn factor_eliminate(
+        &mut self,
+        x: &mut [Lanes],
+        rows: impl Iterator<Item = PairRows>,
+        middle: MiddleRow,
+    ) -> f64 {
+        let factors = &mut self.factors[..self.layout.pairs];
+        let x = &mut x[..factors.len()];
+        // The serial chain of a pair is one multiply-subtract and one (two-wide) division.
+        let (mut q, mut ahead, mut x_prev) = (Lanes::default(), Lanes::default(), Lanes::default());
+        for ((f, x), r) in factors.iter_mut().zip(x.iter_mut()).zip(rows) {
+            q = Lanes::splat(1.0) / (r.diag - r.coupling * q);
+            let behind = r.toward_end * q;
+            ahead = r.toward_middle * q;
+            x_prev = r.rhs * q - behind * x_prev;
+            *f = [q, behind, ahead];
+            *x = x_prev;
+        }
+        let [above_ahead, below_ahead] = ahead.to_array();
+        let [x_above, x_below] = x_prev.to_array();
+        let q = 1.0 / (middle.diag - middle.above * above_ahead - middle.below * below_ahead);
+        let (above, below) = (middle.above * q, middle.below * q);
+        self.middle = [q, above, below];
+        middle.rhs * q - above * x_above - below * x_below
+    }
+
+    /// Eliminates another right-hand side, held in `x` and `middle_rhs`, with the factors
+    /// of the last [`Twisted::factor_eliminate`]; returns the middle row's solution.
+    /// Finish with [`Twisted::substitute`].
+    #[inline(always)]
+    pub fn eliminate(&self, x: &mut [Lanes], middle_rhs: f64) -> f64 {
+        let factors = &self.factors[..self.layout.pairs];
+        let x = &mut x[..factors.len()];
+        let mut x_prev = Lanes::default();
+        for (&[q, behind, _], x) in factors.iter().zip(x.iter_mut()) {
+            x_prev = *x * q - behind * x_prev;
+            *x = x_prev;
+        }
+        let [q, above, below] = self.middle;
+        let [x_above, x_below] = x_prev.to_array();
+        middle_rhs * q - above * x_above - below * x_below
+    }
+
+    /// Back substitution from the middle row outwards, both halves together: turns the
+    /// eliminated right-hand side in `x` into the solution, given the middle row's
+    /// `x_middle`, and calls `visit(p, x_p)` for each pair as it is found (the pair next
+    /// to the middle first).
+    #[inline(always)]
+    pub fn substitute(&self, x: &mut [Lanes], x_middle: f64, mut visit: impl FnMut(usize, Lanes)) {
+        let factors = &self.factors[..self.layout.pairs];
+        let x = &mut x[..factors.len()];
+        let mut x_next = Lanes::splat(x_middle);
+        for (p, (&[_, _, ahead], x)) in factors.iter().zip(x.iter_mut()).enumerate().rev() {
+            x_next = *x - ahead * x_next;
+            *x = x_next;
+            visit(p, x_next);
         }
     }
 }
@@ -185,19 +190,22 @@ impl Eliminated {
 mod tests {
     use super::*;
 
+    /// (lower, diag, upper, rhs) of row j, natural order.
+    type Row = (f64, f64, f64, f64);
+
     /// Dense Gaussian elimination with partial pivoting, the reference.
-    fn dense_solve(t: &Twisted, b: &[f64]) -> Vec<f64> {
-        let m = t.len();
+    fn dense_solve(rows: &[Row]) -> Vec<f64> {
+        let m = rows.len();
         let mut a = vec![vec![0.0; m + 1]; m];
-        for j in 0..m {
-            a[j][j] = t.diag[j];
+        for (j, &(lower, diag, upper, rhs)) in rows.iter().enumerate() {
+            a[j][j] = diag;
             if j > 0 {
-                a[j][j - 1] = t.lower[j];
+                a[j][j - 1] = lower;
             }
             if j + 1 < m {
-                a[j][j + 1] = t.upper[j];
+                a[j][j + 1] = upper;
             }
-            a[j][m] = b[j];
+            a[j][m] = rhs;
         }
         for c in 0..m {
             let p = (c..m)
@@ -219,43 +227,151 @@ mod tests {
         x
     }
 
-    fn system(m: usize) -> Twisted {
-        let mut t = Twisted::new(m);
-        for j in 0..m {
-            let f = j as f64;
-            t.lower[j] = -0.7 - 0.1 * (0.3 * f).sin();
-            t.upper[j] = -0.9 + 0.05 * (0.7 * f).cos();
-            t.diag[j] = 2.5 + 0.2 * (1.1 * f).sin();
+    fn rows(m: usize, rhs: impl Fn(f64) -> f64) -> Vec<Row> {
+        (0..m)
+            .map(|j| {
+                let f = j as f64;
+                let lower = if j > 0 {
+                    -0.7 - 0.1 * (0.3 * f).sin()
+                } else {
+                    0.0
+                };
+                let upper = if j + 1 < m {
+                    -0.9 + 0.05 * (0.7 * f).cos()
+                } else {
+                    0.0
+                };
+                (lower, 2.5 + 0.2 * (1.1 * f).sin(), upper, rhs(f))
+            })
+            .collect()
+    }
+
+    /// The pair rows of a natural-order system (padding rows where the layout has them).
+    fn pair_rows(layout: &PairLayout, rows: &[Row], p: usize) -> PairRows {
+        let (top, bottom) = layout.rows_of(p);
+        // Top lane: towards the end is "lower", towards the middle "upper"; bottom lane
+        // the other way round.
+        let lane = |j: Option<usize>, downwards: bool| match j {
+            None => (0.0, 1.0, 0.0, 0.0),
+            Some(j) => {
+                let (l, d, u, b) = rows[j];
+                if downwards {
+                    (l, d, u, b)
+                } else {
+                    (u, d, l, b)
+                }
+            }
+        };
+        let (te0, d0, tm0, b0) = lane(top, true);
+        let (te1, d1, tm1, b1) = lane(Some(bottom), false);
+        let previous = |q: usize| {
+            let (top, bottom) = layout.rows_of(q);
+            let t = top.map_or(0.0, |j| rows[j].2);
+            (t, rows[bottom].0)
+        };
+        let coupling = if p == 0 {
+            Lanes::default()
+        } else {
+            let (t, b) = previous(p - 1);
+            Lanes::new(te0 * t, te1 * b)
+        };
+        PairRows {
+            toward_end: Lanes::new(te0, te1),
+            diag: Lanes::new(d0, d1),
+            toward_middle: Lanes::new(tm0, tm1),
+            coupling,
+            rhs: Lanes::new(b0, b1),
         }
-        t.lower[0] = 0.0;
-        t.upper[m - 1] = 0.0;
-        t
+    }
+
+    fn solve(t: &mut Twisted, rows: &[Row], factor: bool) -> Vec<f64> {
+        let layout = t.layout();
+        let k = layout.middle;
+        let (above, diag, below, rhs) = rows[k];
+        let middle = MiddleRow {
+            above,
+            diag,
+            below,
+            rhs,
+        };
+        let mut x = vec![Lanes::default(); layout.pairs];
+        let x_mid = if factor {
+            let pairs = (0..layout.pairs).map(|p| pair_rows(&layout, rows, p));
+            t.factor_eliminate(&mut x, pairs, middle)
+        } else {
+            for (p, x) in x.iter_mut().enumerate() {
+                *x = pair_rows(&layout, rows, p).rhs;
+            }
+            t.eliminate(&mut x, rhs)
+        };
+        let mut out = vec![f64::NAN; rows.len()];
+        out[k] = x_mid;
+        let mut visited = vec![false; layout.pairs];
+        t.substitute(&mut x, x_mid, |p, v| {
+            visited[p] = true;
+            let (top, bottom) = layout.rows_of(p);
+            if let Some(j) = top {
+                out[j] = v.top();
+            } else {
+                assert_eq!(v.top(), 0.0, "the padding row stays zero");
+            }
+            out[bottom] = v.bottom();
+        });
+        assert!(visited.iter().all(|&v| v));
+        out
     }
 
     #[test]
-    fn factor_solve_and_solve_match_dense_elimination_for_every_size() {
+    fn both_right_hand_sides_match_dense_elimination_for_every_size() {
         for m in 1..=12 {
-            let mut t = system(m);
-            let b: Vec<f64> = (0..m).map(|j| (j as f64 * 0.9).cos() + 0.3).collect();
-            let reference = dense_solve(&t, &b);
-            let mut x = b.clone();
-            t.factor_solve(&mut x);
-            let b2: Vec<f64> = b.iter().map(|v| v * v - 0.5).collect();
-            let reference2 = dense_solve(&t, &b2);
-            let mut x2 = b2.clone();
-            t.solve(&mut x2);
-            for j in 0..m {
-                assert!((x[j] - reference[j]).abs() < 1e-14, "m = {m}, row {j}");
-                assert!((x2[j] - reference2[j]).abs() < 1e-14, "m = {m}, row {j}");
+            let first = rows(m, |f| (0.9 * f).cos() + 0.3);
+            let second = rows(m, |f| (0.4 * f).sin() - 0.5);
+            let mut t = Twisted::new(m);
+            let x = solve(&mut t, &first, true);
+            let x2 = solve(&mut t, &second, false);
+            for (j, (a, b)) in dense_solve(&first)
+                .iter()
+                .zip(dense_solve(&second))
+                .enumerate()
+            {
+                assert!(
+                    (x[j] - a).abs() < 1e-14,
+                    "m = {m}, row {j}: {} vs {a}",
+                    x[j]
+                );
+                assert!(
+                    (x2[j] - b).abs() < 1e-14,
+                    "m = {m}, row {j}: {} vs {b}",
+                    x2[j]
+                );
             }
+        }
+    }
+
+    #[test]
+    fn every_row_has_one_place() {
+        for m in 1..=9 {
+            let layout = PairLayout::new(m);
+            let mut seen = vec![0; m];
+            seen[layout.middle] += 1;
+            for p in 0..layout.pairs {
+                let (top, bottom) = layout.rows_of(p);
+                if let Some(j) = top {
+                    seen[j] += 1;
+                    assert!(j < layout.middle);
+                }
+                seen[bottom] += 1;
+                assert!(bottom > layout.middle);
+            }
+            assert!(seen.iter().all(|&n| n == 1), "m = {m}: {seen:?}");
         }
     }
 
     #[test]
     fn a_zero_pivot_gives_non_finite_values_not_a_panic() {
         let mut t = Twisted::new(3);
-        let mut x = vec![1.0; 3];
-        t.factor_solve(&mut x);
+        let zero = vec![(0.0, 0.0, 0.0, 1.0); 3];
+        let x = solve(&mut t, &zero, true);
         assert!(x.iter().any(|v| !v.is_finite()));
     }
 }

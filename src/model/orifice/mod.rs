@@ -38,13 +38,16 @@
 //! [`Orifice::commit`] are the plain step at a given inlet state.
 //!
 //! The rows of the system (stencil, wall condition, compressibility terms) are written in
-//! one place, [`Orifice::fill_system`]; the wall node is not an unknown (no slip).
-
-use std::f64::consts::PI;
+//! one place, `Orifice::factor_eliminate`; the wall node is not an unknown (no slip).
 
 use crate::error::{Result, require_grid, require_positive};
 use crate::model::air::Air;
+use crate::model::lanes::Lanes;
 use crate::model::tridiagonal::Twisted;
+
+mod step;
+
+use step::PairStencil;
 
 /// Smallest accepted grid: the axis node, one interior node and the wall node.
 pub const MIN_POINTS: usize = 3;
@@ -106,24 +109,26 @@ pub struct Orifice {
     compressible: bool,
     /// Node radii, m (length N; the last node is the wall).
     radii: Vec<f64>,
-    /// Quadrature weights giving the cross-section mean as `Σ w_j u_j` (length N).
-    mean_weights: Vec<f64>,
-    /// Laplacian stencil times Δt/2, per unknown (length N−1), s·m⁻²: the constant part of
-    /// the Crank–Nicolson matrix; a step only rescales it by the current ν = μ/ρ̄1. The
-    /// first row's lower and the last row's upper entries are zero: the axis row has no
-    /// neighbour below and the wall value is fixed.
-    lap_lower: Vec<f64>,
-    lap_diag: Vec<f64>,
-    lap_upper: Vec<f64>,
-    /// Committed profile u1^n, m/s (length N, wall entry always 0).
-    u: Vec<f64>,
-    /// The Δ-form system of the last step and its factors.
+    /// The constant part of each pair of rows of the step's system (see [`step`]).
+    stencil: Vec<PairStencil>,
+    /// The middle row's: Laplacian stencil times Δt/2 (lower, diagonal, upper) and
+    /// quadrature weight.
+    middle_stencil: [f64; 4],
+    /// Committed profile u1^n at the unknowns, m/s, by pairs of rows, followed by the
+    /// middle row's value in both lanes (the last pair's middle-side neighbour).
+    u: Vec<Lanes>,
+    /// The same profile in natural order, axis to wall (the wall entry always 0).
+    profile: Vec<f64>,
+    /// The Δ-form system's factors.
     system: Twisted,
-    /// Increment Δu of the last (trial or linearised) step, m/s (length N−1).
-    delta: Vec<f64>,
-    /// Derivative of Δu with respect to the end-of-step inlet pressure, m/s/Pa (length
-    /// N−1); valid after [`Orifice::linearise`].
-    slope: Vec<f64>,
+    /// Increment Δu of the last (trial or linearised) step by pairs of rows, m/s, and its
+    /// middle row.
+    delta: Vec<Lanes>,
+    delta_middle: f64,
+    /// Derivative of Δu with respect to the end-of-step inlet pressure, m/s/Pa; valid
+    /// after [`Orifice::linearise`].
+    slope: Vec<Lanes>,
+    slope_middle: f64,
     mean_committed: f64,
     pending: Pending,
 }
@@ -150,23 +155,6 @@ pub struct OrificeLinearisation {
     pub step: OrificeStepOutput,
     /// dŪ1/dp1 at the end of the step, along the given density–pressure relation, m/s/Pa.
     pub mean_inlet_velocity_slope: f64,
-}
-
-/// Scalars of one step's Δ-form system, from the step's inlet state.
-#[derive(Debug, Clone, Copy)]
-struct StepCoefficients {
-    /// 1/ρ̄1, m³/kg (ρ̄1 the step mean of the inlet density).
-    inv_rho1: f64,
-    /// ∂ρ1/∂t over the step, kg/m³/s.
-    drho1_dt: f64,
-    /// ν = μ/ρ̄1, m²/s.
-    nu: f64,
-    /// Pressure-gradient source s = (p̄1 − p2)/(l ρ̄1), m/s².
-    source: f64,
-    /// Coefficient a of −a u² (Eq. 11's (ρ1/ρ2 − 1)/l), 1/m.
-    a: f64,
-    /// Coefficient b of +b u (Eq. 11's ∂ρ1/∂t/(2ρ2)), 1/s.
-    b: f64,
 }
 
 impl Orifice {
@@ -197,26 +185,34 @@ impl Orifice {
             })
             .collect();
 
-        let mean_weights = (0..n)
-            .map(|j| 2.0 * dr * composite_weight(j, intervals) * radii[j] / geometry.radius.powi(2))
-            .collect();
-
+        // Laplacian stencil times Δt/2 and quadrature weight of each unknown: the wall node
+        // is not one (no slip), so the last row has no upper neighbour.
         let half_dt_over_dr2 = 0.5 * dt / (dr * dr);
         let m = intervals;
-        let mut lap_lower = vec![0.0; m];
-        let mut lap_diag = vec![0.0; m];
-        let mut lap_upper = vec![0.0; m];
-        // Axis: symmetric limit ∇²u = 2u''(0), with the ghost node u_{−1} = u_1.
-        lap_diag[0] = -4.0 * half_dt_over_dr2;
-        lap_upper[0] = 4.0 * half_dt_over_dr2;
-        for j in 1..m {
-            // u'' + u'/r with r_j = jΔr: the 1/r term becomes ±1/(2j) on the neighbours.
-            let k = 0.5 / j as f64;
-            lap_lower[j] = (1.0 - k) * half_dt_over_dr2;
-            lap_diag[j] = -2.0 * half_dt_over_dr2;
-            lap_upper[j] = (1.0 + k) * half_dt_over_dr2;
-        }
-        lap_upper[m - 1] = 0.0;
+        let rows: Vec<[f64; 4]> = (0..m)
+            .map(|j| {
+                let weight =
+                    2.0 * dr * composite_weight(j, intervals) * radii[j] / geometry.radius.powi(2);
+                let (lower, diag, upper) = if j == 0 {
+                    // Axis: symmetric limit ∇²u = 2u''(0), with the ghost node u_{−1} = u_1.
+                    (0.0, -4.0, 4.0)
+                } else {
+                    // u'' + u'/r with r_j = jΔr: the 1/r term becomes ±1/(2j) on the neighbours.
+                    let k = 0.5 / j as f64;
+                    (1.0 - k, -2.0, 1.0 + k)
+                };
+                let upper = if j + 1 == m { 0.0 } else { upper };
+                [
+                    lower * half_dt_over_dr2,
+                    diag * half_dt_over_dr2,
+                    upper * half_dt_over_dr2,
+                    weight,
+                ]
+            })
+            .collect();
+        let system = Twisted::new(m);
+        let layout = system.layout();
+        let stencil = PairStencil::build(&layout, &rows);
 
         Ok(Orifice {
             geometry,
@@ -228,14 +224,15 @@ impl Orifice {
             viscosity: air.dynamic_viscosity(),
             compressible: true,
             radii,
-            mean_weights,
-            lap_lower,
-            lap_diag,
-            lap_upper,
-            u: vec![0.0; n],
-            system: Twisted::new(m),
-            delta: vec![0.0; m],
-            slope: vec![0.0; m],
+            stencil,
+            middle_stencil: rows[layout.middle],
+            u: vec![Lanes::default(); layout.pairs + 1],
+            profile: vec![0.0; n],
+            delta: vec![Lanes::default(); layout.pairs],
+            delta_middle: 0.0,
+            slope: vec![Lanes::default(); layout.pairs],
+            slope_middle: 0.0,
+            system,
             mean_committed: 0.0,
             pending: Pending::None,
         })
@@ -254,226 +251,9 @@ impl Orifice {
         self.compressible
     }
 
-    /// Advances Eq. (11) by one time step from the committed state into an internal buffer,
-    /// without committing, and returns the new mean inlet and outlet (Eq. 10) velocities and
-    /// the mass flow. Calling it again replaces the previous trial; it does not allocate.
-    pub fn trial_step(&mut self, input: &OrificeStepInput) -> OrificeStepOutput {
-        let c = self.coefficients(input);
-        self.fill_system(&c);
-        self.system.factor_solve(&mut self.delta);
-        let mean = self.mean_after(&self.delta);
-        self.pending = Pending::Trial { mean };
-        self.output(input, &c, mean)
-    }
-
-    /// The step at the trial inlet state `input`, and the derivative of its mean inlet
-    /// velocity with respect to the end-of-step inlet pressure when the end-of-step inlet
-    /// density moves with it as dρ1/dp1 = `density_slope` (1/kT for an isothermal cavity).
-    /// One factorisation, two solves. Commit with [`Orifice::commit_linearised`].
-    pub fn linearise(
-        &mut self,
-        input: &OrificeStepInput,
-        density_slope: f64,
-    ) -> OrificeLinearisation {
-        let c = self.coefficients(input);
-        self.fill_system(&c);
-        self.system.factor_solve(&mut self.delta);
-        let mean = self.mean_after(&self.delta);
-        self.fill_slope_rhs(&c, density_slope);
-        self.system.solve(&mut self.slope);
-        let mean_slope = self.weighted_sum(&self.slope);
-        self.pending = Pending::Linearised { mean, mean_slope };
-        OrificeLinearisation {
-            step: self.output(input, &c, mean),
-            mean_inlet_velocity_slope: mean_slope,
-        }
-    }
-
-    /// Accepts the last linearised step at an end-of-step inlet pressure `pressure_change`
-    /// (Pa) from the trial one: u ← u + Δu + `pressure_change`·∂Δu/∂p1. The committed mean
-    /// is the linearised one, Ū1 + `pressure_change`·dŪ1/dp1, the value the caller's mass
-    /// balance used. After a plain [`Orifice::trial_step`] only a zero change is meaningful
-    /// (any other is ignored); without a pending step it does nothing.
-    pub fn commit_linearised(&mut self, pressure_change: f64) {
-        let m = self.delta.len();
-        let (u, delta) = (&mut self.u[..m], &self.delta[..m]);
-        match self.pending {
-            Pending::None => return,
-            Pending::Trial { mean } => {
-                debug_assert!(pressure_change == 0.0, "a trial step has no slope");
-                for (u, d) in u.iter_mut().zip(delta) {
-                    *u += d;
-                }
-                self.mean_committed = mean;
-            }
-            Pending::Linearised { mean, mean_slope } => {
-                let slope = &self.slope[..m];
-                for ((u, d), s) in u.iter_mut().zip(delta).zip(slope) {
-                    *u += d + pressure_change * s;
-                }
-                self.mean_committed = mean + pressure_change * mean_slope;
-            }
-        }
-        self.pending = Pending::None;
-    }
-
-    /// Accepts the last trial step as the new committed state. Without a trial step since the
-    /// last commit (or reset) it does nothing, so a doubled call cannot advance twice.
-    pub fn commit(&mut self) {
-        self.commit_linearised(0.0);
-    }
-
-    /// The step's scalars from its inlet state.
-    #[inline(always)]
-    fn coefficients(&self, input: &OrificeStepInput) -> StepCoefficients {
-        let rho1 = 0.5 * (input.inlet_density_old + input.inlet_density_new);
-        let inv_rho1 = 1.0 / rho1;
-        let p1 = 0.5 * (input.inlet_pressure_old + input.inlet_pressure_new);
-        let drho1_dt = (input.inlet_density_new - input.inlet_density_old) * self.inv_dt;
-        // F(u) = −a u² + b u + s + ν ∇²u, Eq. (11) solved for ∂u1/∂t. Reciprocals are
-        // precomputed: divisions are the slowest operations in a step.
-        let (a, b) = if self.compressible {
-            (
-                // (ρ1 − ρ2)/ρ2 rather than ρ1/ρ2 − 1: exactly zero when the densities agree.
-                (rho1 - self.air.ambient_density) * self.inv_ambient_density * self.inv_length,
-                0.5 * drho1_dt * self.inv_ambient_density,
-            )
-        } else {
-            (0.0, 0.0)
-        };
-        StepCoefficients {
-            inv_rho1,
-            drho1_dt,
-            nu: self.viscosity * inv_rho1,
-            source: (p1 - self.air.ambient_pressure) * self.inv_length * inv_rho1,
-            a,
-            b,
-        }
-    }
-
-    /// Writes the Δ-form system `[I − (Δt/2) J] Δu = Δt F(u^n)` of the step, where
-    /// `F(u) = −a u² + b u + s + ν∇²u` is Eq. (11) solved for `∂u1/∂t` and
-    /// `J = ν∇² + diag(b − 2a u^n)` its Jacobian: matrix rows into `system`, right-hand side
-    /// into `delta`. The wall value `u_m` is zero at both levels, so its column drops out.
-    #[inline(always)]
-    fn fill_system(&mut self, c: &StepCoefficients) {
-        let dt = self.dt;
-        let m = self.delta.len();
-        let (ll, ld, lu) = (
-            &self.lap_lower[..m],
-            &self.lap_diag[..m],
-            &self.lap_upper[..m],
-        );
-        let u = &self.u[..=m];
-        let (lower, diag, upper) = (
-            &mut self.system.lower[..m],
-            &mut self.system.diag[..m],
-            &mut self.system.upper[..m],
-        );
-        let rhs = &mut self.delta[..m];
-        let (neg_nu, two_nu) = (-c.nu, 2.0 * c.nu);
-        let (source_dt, b_dt, a_dt) = (c.source * dt, c.b * dt, c.a * dt);
-        // 1 − b·Δt/2, the part of the diagonal shared by all rows.
-        let diag0 = 1.0 - 0.5 * dt * c.b;
-        for j in 0..m {
-            let uj = u[j];
-            // lap_lower[0] = 0: the axis row's "lower" neighbour is never used.
-            let below = if j > 0 { u[j - 1] } else { 0.0 };
-            let lap = ll[j] * below + ld[j] * uj + lu[j] * u[j + 1];
-            // Δt·F(u^n) = 2ν·(Δt/2)∇²u + Δt·(s + b u − a u²).
-            rhs[j] = two_nu * lap + (source_dt + uj * (b_dt - a_dt * uj));
-            // 1 − (Δt/2)(ν∇²|_jj + b − 2a u_j).
-            diag[j] = diag0 + neg_nu * ld[j] + a_dt * uj;
-            lower[j] = neg_nu * ll[j];
-            upper[j] = neg_nu * lu[j];
-        }
-    }
-
-    /// Writes into `slope` the right-hand side f′ − A′Δu whose solution is ∂Δu/∂p1.
-    ///
-    /// The matrix is A = αI + νL + aΔt·diag(u^n) (α = 1 − bΔt/2, L the stencil), so with
-    /// κ = ν′/ν, A′ = κA + (α′ − κα)I + (a′ − κa)Δt·diag(u^n), and since AΔu = f,
-    /// f′ − A′Δu = (f′ − κf) − (α′ − κα)Δu − (a′ − κa)Δt·u∘Δu, where the stencil terms of
-    /// f′ − κf cancel: it is Δt[(s′ − κs) + (b′ − κb)u − (a′ − κa)u²], pointwise.
-    #[inline(always)]
-    fn fill_slope_rhs(&mut self, c: &StepCoefficients, density_slope: f64) {
-        let dt = self.dt;
-        // Derivatives along dp1_new = 1, dρ1_new = density_slope: ρ̄1′ = density_slope/2,
-        // p̄1′ = 1/2, so κ = −ρ̄1′/ρ̄1 and s′ − κs = p̄1′/(l ρ̄1).
-        let kappa = -0.5 * density_slope * c.inv_rho1;
-        let source_term = 0.5 * self.inv_length * c.inv_rho1;
-        let (beta_b, beta_a, alpha_term) = if self.compressible {
-            let b_slope = 0.5 * density_slope * self.inv_dt * self.inv_ambient_density;
-            let a_slope = 0.5 * density_slope * self.inv_ambient_density * self.inv_length;
-            let alpha = 1.0 - 0.5 * dt * c.b;
-            (
-                b_slope - kappa * c.b,
-                a_slope - kappa * c.a,
-                -0.5 * dt * b_slope - kappa * alpha,
-            )
-        } else {
-            (0.0, 0.0, -kappa)
-        };
-        let m = self.delta.len();
-        let (u, delta, g) = (&self.u[..m], &self.delta[..m], &mut self.slope[..m]);
-        let (source_dt, b_dt, a_dt) = (source_term * dt, beta_b * dt, beta_a * dt);
-        for j in 0..m {
-            let (uj, dj) = (u[j], delta[j]);
-            g[j] = source_dt + uj * (b_dt - a_dt * (uj + dj)) - alpha_term * dj;
-        }
-    }
-
-    /// Cross-section mean of the profile u^n + `increment` (the wall entry is zero).
-    #[inline(always)]
-    fn mean_after(&self, increment: &[f64]) -> f64 {
-        let m = self.delta.len();
-        let (u, w, d) = (&self.u[..m], &self.mean_weights[..m], &increment[..m]);
-        // Four partial sums: one running sum would be a chain of m dependent additions.
-        let mut acc = [0.0; 4];
-        for ((w, u), d) in w.chunks(4).zip(u.chunks(4)).zip(d.chunks(4)) {
-            for i in 0..w.len() {
-                acc[i] += w[i] * (u[i] + d[i]);
-            }
-        }
-        (acc[0] + acc[1]) + (acc[2] + acc[3])
-    }
-
-    /// Σ w_j v_j over the unknowns: the cross-section mean of an increment.
-    #[inline(always)]
-    fn weighted_sum(&self, v: &[f64]) -> f64 {
-        let m = self.delta.len();
-        let (w, v) = (&self.mean_weights[..m], &v[..m]);
-        let mut acc = [0.0; 4];
-        for (w, v) in w.chunks(4).zip(v.chunks(4)) {
-            for i in 0..w.len() {
-                acc[i] += w[i] * v[i];
-            }
-        }
-        (acc[0] + acc[1]) + (acc[2] + acc[3])
-    }
-
-    /// Mean velocities and mass flow of a step with new mean inlet velocity `mean`.
-    #[inline(always)]
-    fn output(
-        &self,
-        input: &OrificeStepInput,
-        c: &StepCoefficients,
-        mean: f64,
-    ) -> OrificeStepOutput {
-        let rho1_new = input.inlet_density_new;
-        let area = PI * self.geometry.radius * self.geometry.radius;
-        OrificeStepOutput {
-            mean_inlet_velocity: mean,
-            // Eq. (10) with the precomputed 1/ρ2 (same expression as `outlet_velocity`).
-            mean_outlet_velocity: (rho1_new * mean - 0.5 * self.geometry.length * c.drho1_dt)
-                * self.inv_ambient_density,
-            inlet_mass_flow: rho1_new * area * mean,
-        }
-    }
-
     /// Committed inlet velocity u1 at the nodes, m/s (axis first, wall last).
     pub fn profile(&self) -> &[f64] {
-        &self.u
+        &self.profile
     }
 
     /// Node radii, m (uniform, from 0 to R_o).
@@ -488,7 +268,10 @@ impl Orifice {
 
     /// Returns the flow to rest and discards any pending trial step.
     pub fn reset(&mut self) {
-        self.u.fill(0.0);
+        self.u.fill(Lanes::default());
+        self.profile.fill(0.0);
+        self.delta.fill(Lanes::default());
+        self.slope.fill(Lanes::default());
         self.mean_committed = 0.0;
         self.pending = Pending::None;
     }

@@ -26,9 +26,13 @@
 //! clamped edge, where it does no work.
 
 use crate::error::{ModelError, Result, require_grid, require_non_negative, require_positive};
-use crate::model::banded::{LdlPenta, SymPenta};
+use crate::model::banded::SymPenta;
 use crate::model::laminate::SectionProperties;
 use std::f64::consts::PI;
+
+mod stepper;
+
+pub use stepper::PlateStepper;
 
 /// Smallest and largest node counts accepted (centre and clamped edge included).
 pub const MIN_NODES: usize = 4;
@@ -367,160 +371,4 @@ impl Plate {
 fn dof(i: usize, p: usize, n_free: usize) -> Option<usize> {
     let j = (i + p).checked_sub(1)?;
     (j < n_free).then_some(j)
-}
-
-/// Crank–Nicolson time integration of the plate with a factored, constant matrix.
-///
-/// With v = ẇ and the trapezoidal rule for both, eliminating v^{n+1} gives
-/// (2M/Δt² + C/Δt + K/2) w^{n+1} = (2M/Δt² + C/Δt − K/2) w^n + (2M/Δt) v^n + F̄,
-/// F̄ the step-average load. The load is affine in the mean net pressure p̄ and the
-/// mean voltage V̄, so the responses to unit p̄ and V̄ are precomputed and a coupling
-/// iteration over the cavity pressure costs no extra solve.
-#[derive(Debug, Clone)]
-pub struct PlateStepper {
-    plate: Plate,
-    dt: f64,
-    lhs: LdlPenta,
-    /// 2·(2M/Δt² + C/Δt): with A the CN matrix, the right-hand matrix is this minus A.
-    twice_diag: Vec<f64>,
-    two_m_over_dt: Vec<f64>,
-    pressure_response: Vec<f64>,
-    voltage_response: Vec<f64>,
-    pressure_volume: f64,
-    voltage_volume: f64,
-    w: Vec<f64>,
-    v: Vec<f64>,
-    free: Vec<f64>,
-    free_volume: f64,
-    /// ∫w dA and ∫ẇ dA of the committed state, kept in O(1) per step.
-    volume: f64,
-    volume_rate: f64,
-}
-
-impl PlateStepper {
-    /// Builds the stepper for time step `dt` (s), starting at rest.
-    pub fn new(plate: Plate, dt: f64) -> Result<PlateStepper> {
-        require_positive("time_step", dt)?;
-        let n = plate.n_free();
-        let m_dt2: Vec<f64> = (0..n)
-            .map(|i| 2.0 * plate.mass[i] / (dt * dt) + plate.damping[i] / dt)
-            .collect();
-        let lhs = plate
-            .stiffness
-            .scaled_plus_diag(0.5, 1.0, &m_dt2)
-            .factor()?;
-        let twice_diag = m_dt2.iter().map(|x| 2.0 * x).collect();
-        let two_m_over_dt = plate.mass.iter().map(|m| 2.0 * m / dt).collect();
-        let mut pressure_response = plate.area.clone();
-        lhs.solve_in_place(&mut pressure_response);
-        let mut voltage_response = plate.piezo_load.clone();
-        lhs.solve_in_place(&mut voltage_response);
-        let pressure_volume = plate.swept_volume(&pressure_response);
-        let voltage_volume = plate.swept_volume(&voltage_response);
-        Ok(PlateStepper {
-            plate,
-            dt,
-            lhs,
-            twice_diag,
-            two_m_over_dt,
-            pressure_response,
-            voltage_response,
-            pressure_volume,
-            voltage_volume,
-            w: vec![0.0; n],
-            v: vec![0.0; n],
-            free: vec![0.0; n],
-            free_volume: 0.0,
-            volume: 0.0,
-            volume_rate: 0.0,
-        })
-    }
-
-    /// The plate being integrated.
-    pub fn plate(&self) -> &Plate {
-        &self.plate
-    }
-
-    /// Time step, s.
-    pub fn dt(&self) -> f64 {
-        self.dt
-    }
-
-    /// Committed deflection at the free nodes, m.
-    pub fn deflection(&self) -> &[f64] {
-        &self.w
-    }
-
-    /// Committed velocity at the free nodes, m/s.
-    pub fn velocity(&self) -> &[f64] {
-        &self.v
-    }
-
-    /// Swept volume ∫w dA of the committed state, m³.
-    pub fn swept_volume(&self) -> f64 {
-        self.volume
-    }
-
-    /// Rate of swept volume ∫ẇ dA of the committed state, m³/s.
-    pub fn swept_volume_rate(&self) -> f64 {
-        self.volume_rate
-    }
-
-    /// Sets the state (e.g. a static deflection to start from).
-    pub fn set_state(&mut self, w: &[f64], v: &[f64]) {
-        self.w.copy_from_slice(w);
-        self.v.copy_from_slice(v);
-        self.volume = self.plate.swept_volume(w);
-        self.volume_rate = self.plate.swept_volume(v);
-    }
-
-    /// Starts a step: the unloaded part of w^{n+1}. Call once per step, before
-    /// [`Self::trial_swept_volume`] and [`Self::commit`].
-    ///
-    /// (2D₀ − A)wⁿ + (2M/Δt)vⁿ solved with A gives A⁻¹(2D₀wⁿ + (2M/Δt)vⁿ) − wⁿ, with D₀
-    /// the diagonal part of A: a diagonal product instead of a banded one.
-    pub fn begin_step(&mut self) {
-        let n = self.free.len();
-        let (free, w, v) = (&mut self.free[..n], &self.w[..n], &self.v[..n]);
-        let (d2, m2) = (&self.twice_diag[..n], &self.two_m_over_dt[..n]);
-        for i in 0..n {
-            free[i] = d2[i] * w[i] + m2[i] * v[i];
-        }
-        self.lhs.solve_in_place(free);
-        let area = &self.plate.area[..n];
-        let mut volume = 0.0;
-        for i in 0..n {
-            free[i] -= w[i];
-            volume += area[i] * free[i];
-        }
-        self.free_volume = volume;
-    }
-
-    /// Swept volume at the end of the step for step-mean net pressure `pressure` (Pa)
-    /// and step-mean voltage `voltage` (V), m³. O(1).
-    pub fn trial_swept_volume(&self, pressure: f64, voltage: f64) -> f64 {
-        self.free_volume + pressure * self.pressure_volume + voltage * self.voltage_volume
-    }
-
-    /// d(swept volume)/d(step-mean pressure) of [`Self::trial_swept_volume`], m³/Pa.
-    pub fn swept_volume_per_pressure(&self) -> f64 {
-        self.pressure_volume
-    }
-
-    /// Ends the step with the final step-mean pressure and voltage.
-    pub fn commit(&mut self, pressure: f64, voltage: f64) {
-        let two_over_dt = 2.0 / self.dt;
-        let n = self.w.len();
-        let (w, v, free) = (&mut self.w[..n], &mut self.v[..n], &self.free[..n]);
-        let (zp, zv) = (&self.pressure_response[..n], &self.voltage_response[..n]);
-        for i in 0..n {
-            let w_new = free[i] + pressure * zp[i] + voltage * zv[i];
-            v[i] = two_over_dt * (w_new - w[i]) - v[i];
-            w[i] = w_new;
-        }
-        // The same trapezoidal identity holds for the linear functional ∫(·)dA.
-        let volume = self.trial_swept_volume(pressure, voltage);
-        self.volume_rate = two_over_dt * (volume - self.volume) - self.volume_rate;
-        self.volume = volume;
-    }
 }

@@ -1,0 +1,380 @@
+//! One time step of the orifice: the Δ-form Crank–Nicolson system of Eq. (11), its
+//! solution, and its derivative with respect to the end-of-step inlet pressure.
+//!
+//! The system `[I − (Δt/2) J] Δu = Δt F(u^n)`, where `F(u) = −a u² + b u + s + ν∇²u` is
+//! Eq. (11) solved for `∂u1/∂t` and `J = ν∇² + diag(b − 2a u^n)` its Jacobian, is solved
+//! divided by ν: its off-diagonal entries are then the constant stencil (precomputed with
+//! their products, see [`PairStencil`]), and only the diagonal and the right-hand side are
+//! formed in a step. The rows (stencil, axis and wall conditions, compressibility terms)
+//! are written in one place, [`Orifice::factor_eliminate`]; the wall value is fixed (no
+//! slip), so the wall node is not an unknown.
+
+use std::f64::consts::PI;
+
+use super::{Orifice, OrificeLinearisation, OrificeStepInput, OrificeStepOutput, Pending};
+use crate::model::lanes::Lanes;
+use crate::model::tridiagonal::{MiddleRow, PairLayout, PairRows};
+
+/// The constant part of a pair of rows (one per lane, see [`PairLayout`]): the Laplacian
+/// stencil times Δt/2 towards the end of the matrix, on the diagonal and towards the
+/// middle, s·m⁻²; the product of this pair's end entry with the previous pair's middle
+/// entry (the elimination's off-diagonal product, constant for the ν-scaled system); the
+/// quadrature weights of the cross-section mean; 1 for a row, 0 for the padding row, whose
+/// stencil and weight are zero and whose right-hand sides are multiplied by this, so that
+/// it stays the decoupled zero row it is.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct PairStencil {
+    toward_end: Lanes,
+    diag: Lanes,
+    toward_middle: Lanes,
+    coupling: Lanes,
+    weight: Lanes,
+    active: Lanes,
+}
+
+impl PairStencil {
+    /// The pairs of `rows` ((lower, diagonal, upper, weight) of each unknown, natural
+    /// order): the top lane's end neighbour is the row below it, the bottom lane's the row
+    /// above.
+    pub(super) fn build(layout: &PairLayout, rows: &[[f64; 4]]) -> Vec<PairStencil> {
+        let mut pairs: Vec<PairStencil> = (0..layout.pairs)
+            .map(|p| {
+                let (top, bottom) = layout.rows_of(p);
+                let [tl, td, tu, tw] = top.map_or([0.0; 4], |j| rows[j]);
+                let [bl, bd, bu, bw] = rows[bottom];
+                PairStencil {
+                    toward_end: Lanes::new(tl, bu),
+                    diag: Lanes::new(td, bd),
+                    toward_middle: Lanes::new(tu, bl),
+                    coupling: Lanes::default(),
+                    weight: Lanes::new(tw, bw),
+                    active: Lanes::new(if top.is_some() { 1.0 } else { 0.0 }, 1.0),
+                }
+            })
+            .collect();
+        for p in 1..pairs.len() {
+            pairs[p].coupling = pairs[p].toward_end * pairs[p - 1].toward_middle;
+        }
+        pairs
+    }
+}
+
+/// The rows of a step's system, pair by pair (see [`Orifice::factor_eliminate`]).
+struct StepRows<'a> {
+    stencil: std::slice::Iter<'a, PairStencil>,
+    /// The profile from the second pair on (ending with the middle row's value): each
+    /// pair's middle-side neighbours.
+    next_u: std::slice::Iter<'a, Lanes>,
+    /// Δt·s/ν, Δt·b/ν, Δt·a/ν and (1 − bΔt/2)/ν.
+    source_dt: Lanes,
+    b_dt: Lanes,
+    a_dt: Lanes,
+    diag0: Lanes,
+    /// The last pair's end-side neighbours and own values: both lanes slide along their
+    /// rows, a pair's own values being the previous pair's middle-side neighbours. Beyond
+    /// the ends are the axis ghost and the wall, both zero.
+    u_end: Lanes,
+    u_self: Lanes,
+}
+
+impl StepRows<'_> {
+    /// Diagonal and right-hand side of rows with stencil `[end, diag, middle]` and values
+    /// `[u_end, u, u_middle]`.
+    #[inline(always)]
+    fn row(
+        &self,
+        [end, diag, middle]: [Lanes; 3],
+        [u_end, u, u_mid]: [Lanes; 3],
+    ) -> (Lanes, Lanes) {
+        let lap = end * u_end + diag * u + middle * u_mid;
+        let a_u = self.a_dt * u;
+        (
+            self.diag0 + a_u - diag,
+            (lap + lap) + (self.source_dt + u * (self.b_dt - a_u)),
+        )
+    }
+}
+
+impl Iterator for StepRows<'_> {
+    type Item = PairRows;
+
+    /// The top lane's padding row, if any, has a zero stencil and its right-hand side is
+    /// zeroed, so its Δu is zero.
+    #[inline(always)]
+    fn next(&mut self) -> Option<PairRows> {
+        let s = self.stencil.next()?;
+        let &u_mid = self.next_u.next()?;
+        let (diag, rhs) = self.row(
+            [s.toward_end, s.diag, s.toward_middle],
+            [self.u_end, self.u_self, u_mid],
+        );
+        (self.u_end, self.u_self) = (self.u_self, u_mid);
+        Some(PairRows {
+            toward_end: -s.toward_end,
+            diag,
+            toward_middle: -s.toward_middle,
+            coupling: s.coupling,
+            rhs: s.active * rhs,
+        })
+    }
+}
+
+/// Scalars of one step's Δ-form system, from the step's inlet state.
+#[derive(Debug, Clone, Copy)]
+struct StepCoefficients {
+    /// 1/ρ̄1, m³/kg (ρ̄1 the step mean of the inlet density).
+    inv_rho1: f64,
+    /// 1/ν = ρ̄1/μ, s/m², the scale of the rows.
+    inv_nu: f64,
+    /// ∂ρ1/∂t over the step, kg/m³/s.
+    drho1_dt: f64,
+    /// Pressure-gradient source s = (p̄1 − p2)/(l ρ̄1), m/s².
+    source: f64,
+    /// Coefficient a of −a u² (Eq. 11's (ρ1/ρ2 − 1)/l), 1/m.
+    a: f64,
+    /// Coefficient b of +b u (Eq. 11's ∂ρ1/∂t/(2ρ2)), 1/s.
+    b: f64,
+}
+
+/// Scalars of the derivative's right-hand side, divided by ν like the rows:
+/// `Δt(s′ − κs) + u·Δt(b′ − κb) − Δt(a′ − κa)·u(u + Δu) − (α′ − κα)Δu`.
+#[derive(Debug, Clone, Copy)]
+struct SlopeTerms {
+    source_dt: f64,
+    b_dt: f64,
+    a_dt: f64,
+    alpha: f64,
+}
+
+impl Orifice {
+    /// Advances Eq. (11) by one time step from the committed state into an internal buffer,
+    /// without committing, and returns the new mean inlet and outlet (Eq. 10) velocities and
+    /// the mass flow. Calling it again replaces the previous trial; it does not allocate.
+    pub fn trial_step(&mut self, input: &OrificeStepInput) -> OrificeStepOutput {
+        let c = self.coefficients(input);
+        let x_mid = self.factor_eliminate(&c);
+        let (stencil, u) = (&self.stencil[..], &self.u[..]);
+        let pairs = stencil.len();
+        assert!(u.len() == pairs + 1 && self.delta.len() == pairs);
+        let mut mean = Lanes::default();
+        self.system.substitute(&mut self.delta, x_mid, |p, delta| {
+            mean = mean + stencil[p].weight * (u[p] + delta);
+        });
+        self.delta_middle = x_mid;
+        let mean = mean.sum() + self.middle_mean(x_mid);
+        self.pending = Pending::Trial { mean };
+        self.output(input, &c, mean)
+    }
+
+    /// The step at the trial inlet state `input`, and the derivative of its mean inlet
+    /// velocity with respect to the end-of-step inlet pressure when the end-of-step inlet
+    /// density moves with it as dρ1/dp1 = `density_slope` (1/kT for an isothermal cavity).
+    /// One factorisation, two solves. Commit with [`Orifice::commit_linearised`].
+    ///
+    /// The derivative of the solution is A⁻¹(f′ − A′Δu). The matrix is
+    /// A = αI + νL + aΔt·diag(u^n) (α = 1 − bΔt/2, L the stencil), so with κ = ν′/ν,
+    /// A′ = κA + (α′ − κα)I + (a′ − κa)Δt·diag(u^n), and since AΔu = f,
+    /// f′ − A′Δu = (f′ − κf) − (α′ − κα)Δu − (a′ − κa)Δt·u∘Δu, where the stencil terms of
+    /// f′ − κf cancel: it is Δt[(s′ − κs) + (b′ − κb)u − (a′ − κa)u²], pointwise. It is
+    /// formed during the first back substitution, as each Δu_j is found.
+    pub fn linearise(
+        &mut self,
+        input: &OrificeStepInput,
+        density_slope: f64,
+    ) -> OrificeLinearisation {
+        let c = self.coefficients(input);
+        let x_mid = self.factor_eliminate(&c);
+        let d = self.slope_terms(&c, density_slope);
+        let (stencil, u, slope) = (&self.stencil[..], &self.u[..], &mut self.slope[..]);
+        let pairs = stencil.len();
+        assert!(u.len() == pairs + 1 && slope.len() == pairs && self.delta.len() == pairs);
+        let rhs = |u: Lanes, delta: Lanes| {
+            Lanes::splat(d.source_dt) + u * (Lanes::splat(d.b_dt) - d.a_dt * (u + delta))
+                - d.alpha * delta
+        };
+        let mut mean = Lanes::default();
+        self.system.substitute(&mut self.delta, x_mid, |p, delta| {
+            let (s, u) = (&stencil[p], u[p]);
+            mean = mean + s.weight * (u + delta);
+            slope[p] = s.active * rhs(u, delta);
+        });
+        self.delta_middle = x_mid;
+        let slope_mid_rhs = rhs(u[pairs], Lanes::splat(x_mid)).top();
+        let s_mid = self.system.eliminate(slope, slope_mid_rhs);
+        let mut mean_slope = Lanes::default();
+        self.system.substitute(slope, s_mid, |p, s| {
+            mean_slope = mean_slope + stencil[p].weight * s;
+        });
+        self.slope_middle = s_mid;
+        let mean = mean.sum() + self.middle_mean(x_mid);
+        let mean_slope = mean_slope.sum() + self.middle_stencil[3] * s_mid;
+        self.pending = Pending::Linearised { mean, mean_slope };
+        OrificeLinearisation {
+            step: self.output(input, &c, mean),
+            mean_inlet_velocity_slope: mean_slope,
+        }
+    }
+
+    /// Accepts the last linearised step at an end-of-step inlet pressure `pressure_change`
+    /// (Pa) from the trial one: u ← u + Δu + `pressure_change`·∂Δu/∂p1. The committed mean
+    /// is the linearised one, Ū1 + `pressure_change`·dŪ1/dp1, the value the caller's mass
+    /// balance used. After a plain [`Orifice::trial_step`] only a zero change is meaningful
+    /// (any other is ignored); without a pending step it does nothing.
+    pub fn commit_linearised(&mut self, pressure_change: f64) {
+        let (change, mean) = match self.pending {
+            Pending::None => return,
+            Pending::Trial { mean } => {
+                debug_assert!(pressure_change == 0.0, "a trial step has no slope");
+                (0.0, mean)
+            }
+            Pending::Linearised { mean, mean_slope } => {
+                (pressure_change, mean + pressure_change * mean_slope)
+            }
+        };
+        let u = &mut self.u[..];
+        let last = u.len() - 1;
+        for ((u, &d), &s) in u[..last].iter_mut().zip(&self.delta).zip(&self.slope) {
+            // A padding row's Δu and slope are zero, so its value stays zero.
+            *u = *u + (d + change * s);
+        }
+        u[last] = u[last] + Lanes::splat(self.delta_middle + change * self.slope_middle);
+        let layout = self.system.layout();
+        for (p, v) in u[..last].iter().enumerate() {
+            let (top, bottom) = layout.rows_of(p);
+            if let Some(j) = top {
+                self.profile[j] = v.top();
+            }
+            self.profile[bottom] = v.bottom();
+        }
+        self.profile[layout.middle] = u[last].top();
+        self.mean_committed = mean;
+        self.pending = Pending::None;
+    }
+
+    /// Accepts the last trial step as the new committed state. Without a trial step since the
+    /// last commit (or reset) it does nothing, so a doubled call cannot advance twice.
+    pub fn commit(&mut self) {
+        self.commit_linearised(0.0);
+    }
+
+    /// The middle row's share of the mean of u^n + Δu.
+    fn middle_mean(&self, delta: f64) -> f64 {
+        self.middle_stencil[3] * (self.u[self.stencil.len()].top() + delta)
+    }
+
+    /// The step's scalars from its inlet state.
+    #[inline(always)]
+    fn coefficients(&self, input: &OrificeStepInput) -> StepCoefficients {
+        let rho1 = 0.5 * (input.inlet_density_old + input.inlet_density_new);
+        let inv_rho1 = 1.0 / rho1;
+        let p1 = 0.5 * (input.inlet_pressure_old + input.inlet_pressure_new);
+        let drho1_dt = (input.inlet_density_new - input.inlet_density_old) * self.inv_dt;
+        let (a, b) = if self.compressible {
+            (
+                // (ρ1 − ρ2)/ρ2 rather than ρ1/ρ2 − 1: exactly zero when the densities agree.
+                (rho1 - self.air.ambient_density) * self.inv_ambient_density * self.inv_length,
+                0.5 * drho1_dt * self.inv_ambient_density,
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        StepCoefficients {
+            inv_rho1,
+            inv_nu: rho1 / self.viscosity,
+            drho1_dt,
+            source: (p1 - self.air.ambient_pressure) * self.inv_length * inv_rho1,
+            a,
+            b,
+        }
+    }
+
+    /// Factors the step's system divided by ν and eliminates its right-hand side into
+    /// `delta`, building each pair of rows as it goes; returns the middle row's Δu.
+    ///
+    /// Row j, with L the stencil times Δt/2: lower −L_j,j−1, upper −L_j,j+1, diagonal
+    /// (1 − bΔt/2 + aΔt u_j)/ν − L_jj (that is (1 − (Δt/2)(ν∇²|_jj + b − 2a u_j))/ν), and
+    /// right-hand side Δt·F(u^n)/ν = 2(Lu)_j + Δt(s + b u_j − a u_j²)/ν. The axis row's
+    /// lower entry and the last row's upper entry are zero: the axis ghost and the fixed
+    /// wall value drop out (this is where a slip condition would make the wall a row).
+    #[inline(always)]
+    fn factor_eliminate(&mut self, c: &StepCoefficients) -> f64 {
+        let dt = self.dt;
+        let (stencil, u) = (&self.stencil[..], &self.u[..]);
+        let scaled = |x: f64| Lanes::splat(x * c.inv_nu);
+        let rows = StepRows {
+            stencil: stencil.iter(),
+            next_u: u[1..].iter(),
+            source_dt: scaled(c.source * dt),
+            b_dt: scaled(c.b * dt),
+            a_dt: scaled(c.a * dt),
+            diag0: scaled(1.0 - 0.5 * dt * c.b),
+            u_end: Lanes::default(),
+            u_self: u[0],
+        };
+        // The middle row k: its neighbours k−1 and k+1 are the last pair's lanes.
+        let [ll, ld, lu, _] = self.middle_stencil;
+        let (around, uk) = (u[stencil.len() - 1], u[stencil.len()].top());
+        let (diag, rhs) = rows.row(
+            [Lanes::splat(ll), Lanes::splat(ld), Lanes::splat(lu)],
+            [
+                Lanes::splat(around.top()),
+                Lanes::splat(uk),
+                Lanes::splat(around.bottom()),
+            ],
+        );
+        let middle = MiddleRow {
+            above: -ll,
+            diag: diag.top(),
+            below: -lu,
+            rhs: rhs.top(),
+        };
+        self.system.factor_eliminate(&mut self.delta, rows, middle)
+    }
+
+    /// The scalars of the right-hand side f′ − A′Δu (see [`Orifice::linearise`]) along
+    /// dp1_new = 1, dρ1_new = `density_slope`: ρ̄1′ = density_slope/2 and p̄1′ = 1/2, so
+    /// κ = −ρ̄1′/ρ̄1 and s′ − κs = p̄1′/(l ρ̄1); all divided by ν like the rows.
+    #[inline(always)]
+    fn slope_terms(&self, c: &StepCoefficients, density_slope: f64) -> SlopeTerms {
+        let dt = self.dt;
+        let kappa = -0.5 * density_slope * c.inv_rho1;
+        let source = 0.5 * self.inv_length * c.inv_rho1;
+        let (beta_b, beta_a, alpha) = if self.compressible {
+            let b_slope = 0.5 * density_slope * self.inv_dt * self.inv_ambient_density;
+            let a_slope = 0.5 * density_slope * self.inv_ambient_density * self.inv_length;
+            let alpha = 1.0 - 0.5 * dt * c.b;
+            (
+                b_slope - kappa * c.b,
+                a_slope - kappa * c.a,
+                -0.5 * dt * b_slope - kappa * alpha,
+            )
+        } else {
+            (0.0, 0.0, -kappa)
+        };
+        SlopeTerms {
+            source_dt: source * dt * c.inv_nu,
+            b_dt: beta_b * dt * c.inv_nu,
+            a_dt: beta_a * dt * c.inv_nu,
+            alpha: alpha * c.inv_nu,
+        }
+    }
+
+    /// Mean velocities and mass flow of a step with new mean inlet velocity `mean`.
+    #[inline(always)]
+    fn output(
+        &self,
+        input: &OrificeStepInput,
+        c: &StepCoefficients,
+        mean: f64,
+    ) -> OrificeStepOutput {
+        let rho1_new = input.inlet_density_new;
+        let area = PI * self.geometry.radius * self.geometry.radius;
+        OrificeStepOutput {
+            mean_inlet_velocity: mean,
+            // Eq. (10) with the precomputed 1/ρ2 (same expression as `outlet_velocity`).
+            mean_outlet_velocity: (rho1_new * mean - 0.5 * self.geometry.length * c.drho1_dt)
+                * self.inv_ambient_density,
+            inlet_mass_flow: rho1_new * area * mean,
+        }
+    }
+}
