@@ -169,9 +169,14 @@ criterion_group!(
     orifice_only_step
 );
 
-/// Best time per step over blocks of 1000 steps (the least disturbed by other processes).
+/// Best time per step over blocks of `MICROJET_BLOCK` steps (default 1000): the block least
+/// disturbed by other processes.
 fn best_time_per_step(steps: usize, mut step: impl FnMut() -> f64) -> f64 {
-    let block = 1000.min(steps.max(1));
+    let block = std::env::var("MICROJET_BLOCK")
+        .ok()
+        .and_then(|b| b.parse().ok())
+        .unwrap_or(1000usize)
+        .clamp(1, steps.max(1));
     let mut best = f64::INFINITY;
     let mut sink = 0.0;
     let mut done = 0;

@@ -24,7 +24,7 @@
 //! resonator of Eqs. 13–21).
 
 use crate::error::{ModelError, Result, require_grid, require_positive};
-use crate::model::cavity::{CavityState, PressureBalance, density_of_pressure, density_slope};
+use crate::model::cavity::{CavityState, GasLaw, PressureBalance};
 use crate::model::device::{Device, Warning};
 use crate::model::drive::Waveform;
 use crate::model::orifice::{Orifice, OrificeStepInput, outlet_velocity};
@@ -142,8 +142,14 @@ pub struct Actuator {
     steps: u64,
     evaluations: u64,
     warnings: Vec<Warning>,
+    /// The cavity's equation of state.
+    gas: GasLaw,
     /// π R_o², m².
     orifice_area: f64,
+    /// 1/(π R_d²), 1/m².
+    inv_diaphragm_area: f64,
+    /// [`RUNAWAY_MACH`] × the speed of sound, m/s.
+    runaway_speed: f64,
 }
 
 impl Actuator {
@@ -170,7 +176,8 @@ impl Actuator {
             Some(p) => require_positive("initial_cavity_pressure", p)?,
             None => device.air.ambient_pressure,
         };
-        let cavity = CavityState::at_pressure(p0, rest_volume, &device.air);
+        let gas = GasLaw::isothermal(&device.air);
+        let cavity = CavityState::at_pressure(p0, rest_volume, &gas);
         let warnings = device.warnings();
         let sample = Sample {
             cavity_pressure: cavity.pressure,
@@ -190,7 +197,10 @@ impl Actuator {
             steps: 0,
             evaluations: 0,
             warnings,
+            gas,
             orifice_area: std::f64::consts::PI * device.orifice.radius.powi(2),
+            inv_diaphragm_area: 1.0 / (std::f64::consts::PI * device.diaphragm.radius.powi(2)),
+            runaway_speed: RUNAWAY_MACH * gas.sound_speed(),
             device,
         })
     }
@@ -349,8 +359,7 @@ impl Actuator {
                 ),
             });
         }
-        let runaway_speed = RUNAWAY_MACH * air.kt().sqrt();
-        if outlet.abs() > runaway_speed {
+        if outlet.abs() > self.runaway_speed {
             return Err(ModelError::Diverged {
                 time: t1,
                 what: format!(
@@ -362,14 +371,13 @@ impl Actuator {
         self.cavity = new_cavity;
         self.mass_flow = mass_flow;
         self.steps += 1;
-        let area = std::f64::consts::PI * self.device.diaphragm.radius.powi(2);
         self.sample = Sample {
             time: self.steps as f64 * dt,
             voltage: v_end,
             jet_velocity: outlet,
             inlet_velocity: inlet,
             centre_deflection: centre,
-            mean_deflection: swept / area,
+            mean_deflection: swept * self.inv_diaphragm_area,
             swept_volume: swept,
             swept_volume_rate: swept_rate,
             cavity_pressure: new_cavity.pressure,
@@ -412,9 +420,9 @@ impl Actuator {
                     inlet_pressure_old: old.pressure,
                     inlet_pressure_new: trial,
                     inlet_density_old: old.density,
-                    inlet_density_new: density_of_pressure(trial, &air),
+                    inlet_density_new: self.gas.density(trial),
                 },
-                density_slope(trial, &air),
+                self.gas.density_slope(trial),
             );
             let balance = PressureBalance {
                 trial_pressure: trial,
@@ -427,7 +435,7 @@ impl Actuator {
                 half_dt: 0.5 * self.config.dt,
                 orifice_area: self.orifice_area,
             }
-            .solve(&air);
+            .solve(&self.gas);
             let change = balance.pressure_change;
             if !(change.is_finite() && balance.state.pressure.is_finite()) {
                 break;

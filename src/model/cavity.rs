@@ -8,10 +8,9 @@
 //! Integrating M (conservative form) rather than ρ_c makes the discrete model conserve
 //! mass to round-off: the cavity loses exactly what the orifice carries out.
 //!
-//! The equation of state is written once, in [`pressure_of_density`] and
-//! [`density_of_pressure`] (and its derivative [`density_slope`]); the end-of-step mass
-//! balance of a coupled step, [`PressureBalance`], solves it together with the orifice's
-//! and the diaphragm's dependence on the end-of-step pressure.
+//! The equation of state is written once, in [`GasLaw`]; the end-of-step mass balance of a
+//! coupled step, [`PressureBalance`], solves it together with the orifice's and the
+//! diaphragm's dependence on the end-of-step pressure.
 
 use crate::model::air::Air;
 
@@ -28,40 +27,67 @@ pub struct CavityState {
     pub pressure: f64,
 }
 
-/// The cavity's equation of state: pressure of the gas at density `density` (isothermal
-/// perfect gas, P = ρ kT), Pa.
-#[inline(always)]
-pub fn pressure_of_density(density: f64, air: &Air) -> f64 {
-    density * air.kt()
+/// The cavity gas's equation of state, P = ρ kT (isothermal perfect gas), with its
+/// constants precomputed (a step evaluates it several times, and divisions are the
+/// slowest operations of a step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GasLaw {
+    /// kT, J/kg.
+    kt: f64,
+    /// 1/kT, kg/J.
+    inv_kt: f64,
 }
 
-/// The inverse of [`pressure_of_density`]: density at pressure `pressure`, kg/m³.
-#[inline(always)]
-pub fn density_of_pressure(pressure: f64, air: &Air) -> f64 {
-    pressure / air.kt()
-}
+impl GasLaw {
+    /// The isothermal law of `air`: kT = P_a/ρ_a.
+    pub fn isothermal(air: &Air) -> GasLaw {
+        let kt = air.kt();
+        GasLaw {
+            kt,
+            inv_kt: 1.0 / kt,
+        }
+    }
 
-/// dρ/dP of [`density_of_pressure`] at pressure `pressure`, kg/m³/Pa.
-#[inline(always)]
-pub fn density_slope(_pressure: f64, air: &Air) -> f64 {
-    1.0 / air.kt()
+    /// Pressure at density `density`, Pa.
+    #[inline(always)]
+    pub fn pressure(&self, density: f64) -> f64 {
+        density * self.kt
+    }
+
+    /// Density at pressure `pressure`, kg/m³.
+    #[inline(always)]
+    pub fn density(&self, pressure: f64) -> f64 {
+        pressure * self.inv_kt
+    }
+
+    /// dρ/dP at pressure `pressure`, kg/m³/Pa.
+    #[inline(always)]
+    pub fn density_slope(&self, _pressure: f64) -> f64 {
+        self.inv_kt
+    }
+
+    /// Speed of sound √(dP/dρ), m/s (the isothermal one, √kT).
+    pub fn sound_speed(&self) -> f64 {
+        self.kt.sqrt()
+    }
 }
 
 impl CavityState {
     /// The state of mass `mass` in volume `volume`.
-    pub fn new(mass: f64, volume: f64, air: &Air) -> CavityState {
+    #[inline(always)]
+    pub fn new(mass: f64, volume: f64, law: &GasLaw) -> CavityState {
         let density = mass / volume;
         CavityState {
             mass,
             volume,
             density,
-            pressure: pressure_of_density(density, air),
+            pressure: law.pressure(density),
         }
     }
 
     /// A cavity of volume `volume` at pressure `pressure`.
-    pub fn at_pressure(pressure: f64, volume: f64, air: &Air) -> CavityState {
-        CavityState::new(density_of_pressure(pressure, air) * volume, volume, air)
+    pub fn at_pressure(pressure: f64, volume: f64, law: &GasLaw) -> CavityState {
+        CavityState::new(law.density(pressure) * volume, volume, law)
     }
 
     /// True while the state is physical (finite, positive volume and mass).
@@ -131,12 +157,13 @@ impl PressureBalance {
     /// h·|Ū′|·y²/|c₁| (h = Δt/2·A_o). Forcing wrong trial pressures 3–3000 Pa off on the
     /// Crook and g = 1 µm devices, the true error (the next linearisation's change) was
     /// 0.2–0.3 of this estimate, and quadratic in y as it should be.
-    pub fn solve(&self, air: &Air) -> BalancedStep {
+    #[inline(always)]
+    pub fn solve(&self, law: &GasLaw) -> BalancedStep {
         let x0 = self.trial_pressure;
         let h = self.half_dt * self.orifice_area;
         // kT·M(x) = kT·(Mⁿ − Δt/2·ṁⁿ) − h·x·Ū(x) and x·V(x): with A = h·Ū₀ + V₀ and
         // B = h·Ū′ + V′, q(y) = kT·(Mⁿ − Δt/2·ṁⁿ) − (x₀ + y)(A + B·y).
-        let kt_mass = pressure_of_density(self.mass - self.half_dt * self.mass_flow, air);
+        let kt_mass = law.pressure(self.mass - self.half_dt * self.mass_flow);
         let a = h * self.mean_velocity + self.volume;
         let b = h * self.mean_velocity_slope + self.volume_slope;
         let (c0, c1, c2) = (kt_mass - x0 * a, -(a + x0 * b), -b);
@@ -145,11 +172,11 @@ impl PressureBalance {
         let y = y1 - c2 * y1 * y1 * inv_c1;
         let x = x0 + y;
         let mean_velocity = self.mean_velocity + self.mean_velocity_slope * y;
-        let mass_flow = density_of_pressure(x, air) * self.orifice_area * mean_velocity;
+        let mass_flow = law.density(x) * self.orifice_area * mean_velocity;
         let mass = self.mass - self.half_dt * (self.mass_flow + mass_flow);
         let volume = self.volume + self.volume_slope * y;
         BalancedStep {
-            state: CavityState::new(mass, volume, air),
+            state: CavityState::new(mass, volume, law),
             pressure_change: y,
             mean_velocity,
             mass_flow,

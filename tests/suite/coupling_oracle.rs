@@ -12,7 +12,7 @@
 //! or to the round-off of the absolute pressure where the gauge pressure is small.
 
 use microjet::model::actuator::{Actuator, Sample, SimulationConfig};
-use microjet::model::cavity::CavityState;
+use microjet::model::cavity::{CavityState, GasLaw};
 use microjet::model::device::Device;
 use microjet::model::drive::Waveform;
 use microjet::model::orifice::{Orifice, OrificeStepInput, outlet_velocity};
@@ -43,7 +43,8 @@ impl SecantActuator {
         let orifice =
             Orifice::new(device.orifice, device.air, config.orifice_nodes, config.dt).unwrap();
         let pa = device.air.ambient_pressure;
-        let cavity = CavityState::at_pressure(pa, device.cavity_volume(), &device.air);
+        let cavity =
+            CavityState::at_pressure(pa, device.cavity_volume(), &GasLaw::isothermal(&device.air));
         SecantActuator {
             dt: config.dt,
             tolerance,
@@ -86,7 +87,7 @@ impl SecantActuator {
                 inlet_density_new: p_new / air.kt(),
             });
             let mass = old.mass - 0.5 * dt * (m_flow0 + out.inlet_mass_flow);
-            let state = CavityState::new(mass, volume, &air);
+            let state = CavityState::new(mass, volume, &GasLaw::isothermal(&air));
             (state.pressure - p_new, state, pressure_mean, out)
         };
         let (p_1, p_2) = self.previous_pressure;
