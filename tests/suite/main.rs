@@ -6,10 +6,13 @@
 //! with a filter, e.g. `cargo test --test suite plate::`.
 
 mod bad_experiments;
+mod cfd;
 mod coupled;
 mod coupling_oracle;
 mod design;
+mod flight_device;
 mod interrupt;
+mod library;
 mod orifice;
 mod output;
 mod plate;
@@ -21,4 +24,6 @@ mod studies_a;
 mod studies_b;
 mod support;
 mod theory;
+mod uq;
 mod viewer;
+mod waveform;
