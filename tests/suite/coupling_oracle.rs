@@ -257,3 +257,27 @@ fn linearised_step_matches_the_secant_oracle_on_a_pressure_jump_device() {
     };
     check("pressure jump g = 1 µm", device, 2e-9, drive);
 }
+
+/// The stiff-gas cavity of Figs. 3–4 (kT × 1000 through P_a × 1000): the gauge pressure is
+/// ~5e-6 of the absolute one, so the secant's 1e-10 P_a tolerance let its jet velocity (the
+/// "incompressible cavity" series of Figs. 3–4) drift by ~1e-6 of its scale, where the
+/// linearised step agrees with the tight oracle to ~1e-11 (the round-off of P_a = 1e8 Pa
+/// over the run). The figures' change in that series is the old iteration's error.
+#[test]
+fn linearised_step_matches_the_secant_oracle_on_the_stiff_gas_cavity() {
+    let mut device = Device::crook();
+    device.air.ambient_pressure *= 1000.0;
+    let drive = Waveform::Sine {
+        amplitude: device.reference_voltage(),
+        frequency: 1364.0,
+    };
+    let tight = compare(&device, 2.5e-6, &drive, 10_000, 1e-15);
+    let today = compare(&device, 2.5e-6, &drive, 10_000, 1e-10);
+    let (fast_vs_tight, fast_vs_today) = (tight.relative[0], today.relative[0]);
+    println!(
+        "stiff-gas Crook: jet velocity {fast_vs_tight:.1e} from the oracle at 1e-15 P_a, {fast_vs_today:.1e} from the one at 1e-10 P_a"
+    );
+    assert!(fast_vs_tight < 2e-10, "{fast_vs_tight:e}");
+    assert!(fast_vs_today > 100.0 * fast_vs_tight, "{fast_vs_today:e}");
+    assert!(tight.evaluations < 1.01, "{}", tight.evaluations);
+}
