@@ -10,6 +10,11 @@
 //! Its oscillating root s = −λ + iα is what the linearised numerical model must
 //! reproduce whatever the Womersley number; Eq. 21 approximates it with the
 //! quasi-parabolic profile, which holds only for small Womersley numbers.
+//!
+//! A polytropic cavity (P ∝ ρⁿ, [`crate::model::cavity::CavityProcess`]) has
+//! (V/(n kT)) dP/dt in the mass balance: kT becomes c² = nP_a/ρ_a everywhere above
+//! ([`oscillating_root_polytropic`]). In the inviscid limit the frequency scales as
+//! √n·√(kT), so helium against air goes as √(γ_He kT_He/(γ_air kT_air)).
 
 use crate::closed_form::womersley::{j0, j1};
 use crate::complex::Complex;
@@ -19,8 +24,13 @@ fn sqrt(z: Complex) -> Complex {
     Complex::from_polar(z.abs().sqrt(), 0.5 * z.arg())
 }
 
-/// F(s) of the module docs, scaled by kT/V.
-fn characteristic(s: Complex, air: &Air, radius: f64, length: f64, volume: f64) -> Complex {
+/// F(s) of the module docs, scaled by c²/V (c² = kT isothermal, nkT polytropic).
+fn characteristic(
+    s: Complex,
+    air: &Air,
+    sound_speed_squared: f64,
+    (radius, length, volume): (f64, f64, f64),
+) -> Complex {
     let nu = air.kinematic_viscosity;
     let z = Complex::I * sqrt(s.scale(1.0 / nu)).scale(radius);
     let g = if z.abs() < 1e-6 {
@@ -29,7 +39,8 @@ fn characteristic(s: Complex, air: &Air, radius: f64, length: f64, volume: f64) 
     } else {
         Complex::ONE - (j1(z) / (z * j0(z))).scale(2.0)
     };
-    s * s + g.scale(std::f64::consts::PI * radius * radius * air.kt() / (length * volume))
+    s * s
+        + g.scale(std::f64::consts::PI * radius * radius * sound_speed_squared / (length * volume))
 }
 
 /// The oscillating root s = −λ + iα (1/s) of the exact linear resonator, found by
@@ -42,7 +53,28 @@ pub fn oscillating_root(
     volume: f64,
     guess: Complex,
 ) -> Option<Complex> {
-    let f = |s: Complex| characteristic(s, air, radius, length, volume);
+    newton_root(
+        |s| characteristic(s, air, air.kt(), (radius, length, volume)),
+        guess,
+    )
+}
+
+/// [`oscillating_root`] of a polytropic cavity of index `index` (1 isothermal, γ
+/// adiabatic): the exact linear resonator with c² = n·P_a/ρ_a.
+pub fn oscillating_root_polytropic(
+    air: &Air,
+    index: f64,
+    (radius, length, volume): (f64, f64, f64),
+    guess: Complex,
+) -> Option<Complex> {
+    newton_root(
+        |s| characteristic(s, air, index * air.kt(), (radius, length, volume)),
+        guess,
+    )
+}
+
+/// Newton's method on `f` from `guess` (finite-difference derivative), to an oscillating root.
+fn newton_root(f: impl Fn(Complex) -> Complex, guess: Complex) -> Option<Complex> {
     let mut s = guess;
     for _ in 0..100 {
         let fs = f(s);

@@ -24,7 +24,7 @@
 //! resonator of Eqs. 13–21).
 
 use crate::error::{ModelError, Result, require_grid, require_positive};
-use crate::model::cavity::{CavityState, GasLaw, PressureBalance};
+use crate::model::cavity::{CavityProcess, CavityState, GasLaw, PressureBalance};
 use crate::model::device::{Device, Warning};
 use crate::model::drive::Waveform;
 use crate::model::orifice::{Orifice, OrificeStepInput, outlet_velocity};
@@ -57,6 +57,10 @@ pub struct SimulationConfig {
     /// Initial cavity pressure, Pa (None: ambient). A free Helmholtz oscillation
     /// starts from a pressure jump.
     pub initial_cavity_pressure: Option<f64>,
+    /// The cavity gas's process (default isothermal, the paper's); an adiabatic or
+    /// polytropic one takes γ from the gas ([`crate::library::gases::GasThermo::gamma`]).
+    #[serde(default)]
+    pub cavity_process: CavityProcess,
 }
 
 impl SimulationConfig {
@@ -69,6 +73,7 @@ impl SimulationConfig {
             environment: Environment::Coupled,
             compressible_terms: true,
             initial_cavity_pressure: None,
+            cavity_process: CavityProcess::Isothermal,
         }
     }
 }
@@ -122,7 +127,7 @@ const LINEARISATION_TOLERANCE: f64 = 1e-15;
 /// Linearisations allowed per step before the step is declared diverged.
 const MAX_CORRECTIONS: usize = 30;
 
-/// Jet Mach number (on the isothermal sound speed) taken as runaway growth. The orifice
+/// Jet Mach number (on the cavity gas's sound speed at ambient) taken as runaway growth. The orifice
 /// model is a low-Mach one; a jet beyond Mach 10 is a diverging solution, not a flow.
 pub const RUNAWAY_MACH: f64 = 10.0;
 
@@ -157,6 +162,7 @@ impl Actuator {
     pub fn new(device: Device, config: SimulationConfig) -> Result<Actuator> {
         device.validate()?;
         require_positive("time_step", config.dt)?;
+        config.cavity_process.validate()?;
         require_grid("orifice_nodes", config.orifice_nodes, 3, 100_000)?;
         let plate = PlateStepper::new(
             Plate::new(device.plate_spec(config.diaphragm_nodes))?,
@@ -176,7 +182,7 @@ impl Actuator {
             Some(p) => require_positive("initial_cavity_pressure", p)?,
             None => device.air.ambient_pressure,
         };
-        let gas = GasLaw::isothermal(&device.air);
+        let gas = GasLaw::new(&device.air, config.cavity_process);
         let cavity = CavityState::at_pressure(p0, rest_volume, &gas);
         let warnings = device.warnings();
         let sample = Sample {
@@ -363,7 +369,7 @@ impl Actuator {
             return Err(ModelError::Diverged {
                 time: t1,
                 what: format!(
-                    "runaway growth: jet velocity {outlet:.3e} m/s exceeds {RUNAWAY_MACH} × the isothermal sound speed"
+                    "runaway growth: jet velocity {outlet:.3e} m/s exceeds {RUNAWAY_MACH} × the cavity gas's sound speed"
                 ),
             });
         }

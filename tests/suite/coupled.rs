@@ -10,6 +10,8 @@ use microjet::analysis::search::golden_max;
 use microjet::closed_form::helmholtz::oscillating_root;
 use microjet::complex::Complex;
 use microjet::model::actuator::{Actuator, Environment, Sample, SimulationConfig};
+use microjet::model::air::Air;
+use microjet::model::cavity::CavityProcess;
 use microjet::model::device::Device;
 use microjet::model::drive::Waveform;
 use microjet::model::modal::modal_analysis;
@@ -91,11 +93,27 @@ fn pressure_jump_puff_conserves_mass() {
 /// Free oscillation of the g = 625 µm cavity with a rigid diaphragm after a small
 /// pressure jump: (damped frequency, decay rate) from zero crossings and extrema.
 fn free_response(orifice_radius: f64) -> (Vec<Sample>, f64) {
+    free_response_of(orifice_radius, None, CavityProcess::Isothermal)
+}
+
+/// The free oscillation of the g = 625 µm rigid-diaphragm device after a 1 Pa jump,
+/// filled with `gas` (None: the paper's air) under `process`, over four periods of
+/// Eq. 13 at c² = n·kT.
+pub(crate) fn free_response_of(
+    orifice_radius: f64,
+    gas: Option<Air>,
+    process: CavityProcess,
+) -> (Vec<Sample>, f64) {
     let mut device = Device::pressure_jump(625e-6, orifice_radius, 1.0, 20).unwrap();
     device.orifice.radius = orifice_radius;
+    if let Some(gas) = gas {
+        device.air = gas;
+    }
     let air = device.air;
+    let mut stiff_air = air;
+    stiff_air.ambient_pressure *= process.index();
     let omega0 = theory::helmholtz_angular_frequency(
-        &air,
+        &stiff_air,
         orifice_radius,
         device.orifice.length,
         device.cavity_volume(),
@@ -107,12 +125,19 @@ fn free_response(orifice_radius: f64) -> (Vec<Sample>, f64) {
     config.orifice_nodes = 60;
     // 1 Pa: linear regime (the compressibility terms scale with ΔP/P_a ≈ 1e-5).
     config.initial_cavity_pressure = Some(air.ambient_pressure + 1.0);
+    config.cavity_process = process;
     let (_, samples) = record(device, config, &Waveform::Off, 4.0 * period);
     (samples, air.ambient_pressure)
 }
 
 fn free_oscillation(orifice_radius: f64) -> (f64, f64) {
     let (samples, pa) = free_response(orifice_radius);
+    oscillation_of(&samples, pa)
+}
+
+/// (α, λ) of a free oscillation: the mean half-period between zero crossings of the
+/// gauge pressure and the decay of its (parabolically refined) extrema.
+pub(crate) fn oscillation_of(samples: &[Sample], pa: f64) -> (f64, f64) {
     let x: Vec<(f64, f64)> = samples
         .iter()
         .map(|s| (s.time, s.cavity_pressure - pa))
