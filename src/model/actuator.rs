@@ -2,12 +2,17 @@
 //!
 //! One step n → n+1 (Δt fixed):
 //! 1. the plate's unloaded response is formed once ([`PlateStepper::begin_step`]);
-//! 2. the end-of-step cavity pressure P is found by a predictor–corrector on the
-//!    scalar residual r(P) = kT·M(P)/V(P) − P: the predictor extrapolates P linearly,
-//!    each corrector evaluation runs the plate (affine in P, O(1)) and a trial orifice
-//!    step, and a secant update converges in 2–4 evaluations;
+//! 2. the end-of-step cavity pressure P solves P = P_eos(M(P)/V(P)) with
+//!    M(P) = M^n − Δt(ṁ^n + ṁ(P))/2: the plate's swept volume is affine in P (O(1) per
+//!    evaluation), and the orifice step is linearised in P about a predicted pressure
+//!    (quadratic extrapolation), with one factorisation and two solves
+//!    ([`Orifice::linearise`]). The scalar balance is then solved in closed form
+//!    ([`PressureBalance`]); only when its estimated linearisation error exceeds 1e-15 P_a
+//!    does the step relinearise about the new pressure (the corrector: a voltage step, the
+//!    first steps from rest). One orifice solve per step in steady operation, where the
+//!    secant iteration this replaced needed two;
 //! 3. the orifice and plate commit, M^{n+1} = M^n − Δt(ṁ^n + ṁ^{n+1})/2 and
-//!    P^{n+1} = kT·M^{n+1}/V^{n+1}.
+//!    P^{n+1} = P_eos(M^{n+1}/V^{n+1}).
 //!
 //! All three parts are second order in time, and mass is conserved to round-off.
 //!
@@ -19,7 +24,7 @@
 //! resonator of Eqs. 13–21).
 
 use crate::error::{ModelError, Result, require_grid, require_positive};
-use crate::model::cavity::CavityState;
+use crate::model::cavity::{CavityProcess, CavityState, GasLaw, PressureBalance};
 use crate::model::device::{Device, Warning};
 use crate::model::drive::Waveform;
 use crate::model::orifice::{Orifice, OrificeStepInput, outlet_velocity};
@@ -52,6 +57,10 @@ pub struct SimulationConfig {
     /// Initial cavity pressure, Pa (None: ambient). A free Helmholtz oscillation
     /// starts from a pressure jump.
     pub initial_cavity_pressure: Option<f64>,
+    /// The cavity gas's process (default isothermal, the paper's); an adiabatic or
+    /// polytropic one takes γ from the gas ([`crate::library::gases::GasThermo::gamma`]).
+    #[serde(default)]
+    pub cavity_process: CavityProcess,
 }
 
 impl SimulationConfig {
@@ -64,6 +73,7 @@ impl SimulationConfig {
             environment: Environment::Coupled,
             compressible_terms: true,
             initial_cavity_pressure: None,
+            cavity_process: CavityProcess::Isothermal,
         }
     }
 }
@@ -109,12 +119,15 @@ impl<F: FnMut(&Sample, &Actuator)> Observer for F {
     }
 }
 
-/// Tolerance of the pressure iteration, relative to ambient pressure.
-const PRESSURE_TOLERANCE: f64 = 1e-10;
-/// Corrector evaluations allowed per step before the step is declared diverged.
+/// Estimated linearisation error of the end-of-step pressure, relative to ambient
+/// pressure, above which a step relinearises the orifice about the new pressure: 1e-10 Pa
+/// at sea level, 1e5 times below the 1e-10 residual tolerance of the secant iteration this
+/// replaced, and about 7 ulps of the pressure itself.
+const LINEARISATION_TOLERANCE: f64 = 1e-15;
+/// Linearisations allowed per step before the step is declared diverged.
 const MAX_CORRECTIONS: usize = 30;
 
-/// Jet Mach number (on the isothermal sound speed) taken as runaway growth. The orifice
+/// Jet Mach number (on the cavity gas's sound speed at ambient) taken as runaway growth. The orifice
 /// model is a low-Mach one; a jet beyond Mach 10 is a diverging solution, not a flow.
 pub const RUNAWAY_MACH: f64 = 10.0;
 
@@ -134,6 +147,14 @@ pub struct Actuator {
     steps: u64,
     evaluations: u64,
     warnings: Vec<Warning>,
+    /// The cavity's equation of state.
+    gas: GasLaw,
+    /// π R_o², m².
+    orifice_area: f64,
+    /// 1/(π R_d²), 1/m².
+    inv_diaphragm_area: f64,
+    /// [`RUNAWAY_MACH`] × the speed of sound, m/s.
+    runaway_speed: f64,
 }
 
 impl Actuator {
@@ -141,6 +162,7 @@ impl Actuator {
     pub fn new(device: Device, config: SimulationConfig) -> Result<Actuator> {
         device.validate()?;
         require_positive("time_step", config.dt)?;
+        config.cavity_process.validate()?;
         require_grid("orifice_nodes", config.orifice_nodes, 3, 100_000)?;
         let plate = PlateStepper::new(
             Plate::new(device.plate_spec(config.diaphragm_nodes))?,
@@ -160,7 +182,8 @@ impl Actuator {
             Some(p) => require_positive("initial_cavity_pressure", p)?,
             None => device.air.ambient_pressure,
         };
-        let cavity = CavityState::at_pressure(p0, rest_volume, &device.air);
+        let gas = GasLaw::new(&device.air, config.cavity_process);
+        let cavity = CavityState::at_pressure(p0, rest_volume, &gas);
         let warnings = device.warnings();
         let sample = Sample {
             cavity_pressure: cavity.pressure,
@@ -169,7 +192,6 @@ impl Actuator {
             ..Sample::default()
         };
         Ok(Actuator {
-            device,
             config,
             plate,
             orifice,
@@ -181,6 +203,11 @@ impl Actuator {
             steps: 0,
             evaluations: 0,
             warnings,
+            gas,
+            orifice_area: std::f64::consts::PI * device.orifice.radius.powi(2),
+            inv_diaphragm_area: 1.0 / (std::f64::consts::PI * device.diaphragm.radius.powi(2)),
+            runaway_speed: RUNAWAY_MACH * gas.sound_speed(),
+            device,
         })
     }
 
@@ -227,7 +254,7 @@ impl Actuator {
     /// Deflection profile: (node radii, w) including the clamped edge, m.
     pub fn deflection_profile(&self) -> (Vec<f64>, Vec<f64>) {
         let r = self.plate.plate().grid().nodes.clone();
-        let mut w = self.plate.deflection().to_vec();
+        let mut w = self.plate.deflection();
         w.push(0.0);
         (r, w)
     }
@@ -266,79 +293,16 @@ impl Actuator {
         let v_end = drive.voltage(t1);
         let v_mean = 0.5 * (v_start + v_end);
         let air = self.device.air;
-        let pa = air.ambient_pressure;
         let old = self.cavity;
         let rigid = self.config.environment == Environment::RigidDiaphragm;
         if !rigid {
             self.plate.begin_step();
         }
-        let (new_cavity, pressure_mean, mass_flow, inlet) = match self.orifice.as_mut() {
-            None => {
-                // Vacuum: both faces of the plate at ambient.
-                (old, 0.0, 0.0, 0.0)
-            }
-            Some(orifice) => {
-                let plate = &self.plate;
-                let rest_volume = self.rest_volume;
-                let m_flow0 = self.mass_flow;
-                let mut evaluate = |p_new: f64| {
-                    let pressure_mean = pa - 0.5 * (old.pressure + p_new);
-                    let swept = if rigid {
-                        0.0
-                    } else {
-                        plate.trial_swept_volume(pressure_mean, v_mean)
-                    };
-                    let volume = rest_volume - swept;
-                    let out = orifice.trial_step(&OrificeStepInput {
-                        inlet_pressure_old: old.pressure,
-                        inlet_pressure_new: p_new,
-                        inlet_density_old: old.density,
-                        inlet_density_new: p_new / air.kt(),
-                    });
-                    let mass = old.mass - 0.5 * dt * (m_flow0 + out.inlet_mass_flow);
-                    let state = CavityState::new(mass, volume, &air);
-                    (state.pressure - p_new, state, pressure_mean, out)
-                };
-                // Predictor: quadratic extrapolation of P; correctors: one fixed-point
-                // step, then secant updates on r(P), until |r| is below tolerance.
-                let (p_1, p_2) = self.previous_pressure;
-                let predicted = 3.0 * old.pressure - 3.0 * p_1 + p_2;
-                let mut p0 = predicted;
-                let mut eval0 = evaluate(p0);
-                let mut evaluations = 1;
-                let (mut p1, mut eval1) = (p0, eval0);
-                while eval1.0.abs() > PRESSURE_TOLERANCE * pa {
-                    if evaluations >= MAX_CORRECTIONS || !eval1.0.is_finite() {
-                        return Err(ModelError::Diverged {
-                            time: t1,
-                            what: format!(
-                                "cavity pressure iteration did not converge (residual {:e} Pa after {evaluations} evaluations)",
-                                eval1.0
-                            ),
-                        });
-                    }
-                    let slope = (eval1.0 - eval0.0) / (p1 - p0);
-                    let p2 = if evaluations > 1 && slope.is_finite() && slope != 0.0 {
-                        p1 - eval1.0 / slope
-                    } else {
-                        p1 + eval1.0
-                    };
-                    p0 = p1;
-                    eval0 = eval1;
-                    p1 = p2;
-                    eval1 = evaluate(p1);
-                    evaluations += 1;
-                }
-                self.evaluations += evaluations as u64;
-                let (_, state, pressure_mean, out) = eval1;
-                orifice.commit();
-                (
-                    state,
-                    pressure_mean,
-                    out.inlet_mass_flow,
-                    out.mean_inlet_velocity,
-                )
-            }
+        let (new_cavity, pressure_mean, mass_flow, inlet) = if self.orifice.is_some() {
+            self.balance_pressure(v_mean, t1)?
+        } else {
+            // Vacuum: both faces of the plate at ambient.
+            (old, 0.0, 0.0, 0.0)
         };
         if !rigid {
             self.plate.commit(pressure_mean, v_mean);
@@ -352,13 +316,18 @@ impl Actuator {
                 ),
             });
         }
-        let w = self.plate.deflection();
+        // ∫w dA is kept in O(1) per step by the plate (the same trapezoidal identity as the
+        // state), and equals the cavity's own ΔV to round-off.
         let swept = if rigid {
             0.0
         } else {
-            self.plate.plate().swept_volume(w)
+            self.plate.swept_volume()
         };
-        let centre = if rigid { 0.0 } else { w[0] };
+        let centre = if rigid {
+            0.0
+        } else {
+            self.plate.centre_deflection()
+        };
         let swept_rate = if rigid {
             0.0
         } else {
@@ -396,12 +365,11 @@ impl Actuator {
                 ),
             });
         }
-        let runaway_speed = RUNAWAY_MACH * air.kt().sqrt();
-        if outlet.abs() > runaway_speed {
+        if outlet.abs() > self.runaway_speed {
             return Err(ModelError::Diverged {
                 time: t1,
                 what: format!(
-                    "runaway growth: jet velocity {outlet:.3e} m/s exceeds {RUNAWAY_MACH} × the isothermal sound speed"
+                    "runaway growth: jet velocity {outlet:.3e} m/s exceeds {RUNAWAY_MACH} × the cavity gas's sound speed"
                 ),
             });
         }
@@ -409,14 +377,13 @@ impl Actuator {
         self.cavity = new_cavity;
         self.mass_flow = mass_flow;
         self.steps += 1;
-        let area = std::f64::consts::PI * self.device.diaphragm.radius.powi(2);
         self.sample = Sample {
             time: self.steps as f64 * dt,
             voltage: v_end,
             jet_velocity: outlet,
             inlet_velocity: inlet,
             centre_deflection: centre,
-            mean_deflection: swept / area,
+            mean_deflection: swept * self.inv_diaphragm_area,
             swept_volume: swept,
             swept_volume_rate: swept_rate,
             cavity_pressure: new_cavity.pressure,
@@ -425,6 +392,79 @@ impl Actuator {
             mass_flow,
         };
         Ok(&self.sample)
+    }
+
+    /// The end-of-step cavity state of a coupled step: the orifice step linearised about
+    /// a predicted pressure (one factorisation, two solves), the scalar balance of
+    /// [`PressureBalance`] solved in closed form, and a relinearisation about the new
+    /// pressure only while the estimated linearisation error is above tolerance. Returns
+    /// the state, the step-mean net pressure on the plate, the mass flow and the mean inlet
+    /// velocity; commits the orifice.
+    fn balance_pressure(&mut self, v_mean: f64, t1: f64) -> Result<(CavityState, f64, f64, f64)> {
+        let air = self.device.air;
+        let pa = air.ambient_pressure;
+        let old = self.cavity;
+        let rigid = self.config.environment == Environment::RigidDiaphragm;
+        let (plate, orifice) = (&self.plate, self.orifice.as_mut().expect("an orifice"));
+        // V = V₀ − ΔV with ΔV affine in the step-mean net pressure P_a − (Pⁿ + x)/2.
+        let volume_slope = if rigid {
+            0.0
+        } else {
+            0.5 * plate.swept_volume_per_pressure()
+        };
+        // Predictor: quadratic extrapolation of P.
+        let (p_1, p_2) = self.previous_pressure;
+        let mut trial = 3.0 * old.pressure - 3.0 * p_1 + p_2;
+        for evaluation in 1..=MAX_CORRECTIONS {
+            let swept = if rigid {
+                0.0
+            } else {
+                plate.trial_swept_volume(pa - 0.5 * (old.pressure + trial), v_mean)
+            };
+            let linear = orifice.linearise(
+                &OrificeStepInput {
+                    inlet_pressure_old: old.pressure,
+                    inlet_pressure_new: trial,
+                    inlet_density_old: old.density,
+                    inlet_density_new: self.gas.density(trial),
+                },
+                self.gas.density_slope(trial),
+            );
+            let balance = PressureBalance {
+                trial_pressure: trial,
+                volume: self.rest_volume - swept,
+                volume_slope,
+                mean_velocity: linear.step.mean_inlet_velocity,
+                mean_velocity_slope: linear.mean_inlet_velocity_slope,
+                mass: old.mass,
+                mass_flow: self.mass_flow,
+                half_dt: 0.5 * self.config.dt,
+                orifice_area: self.orifice_area,
+            }
+            .solve(&self.gas);
+            let change = balance.pressure_change;
+            if !(change.is_finite() && balance.state.pressure.is_finite()) {
+                break;
+            }
+            if balance.linearisation_error <= LINEARISATION_TOLERANCE * pa {
+                orifice.commit_linearised(change);
+                self.evaluations += evaluation as u64;
+                let x = trial + change;
+                return Ok((
+                    balance.state,
+                    pa - 0.5 * (old.pressure + x),
+                    balance.mass_flow,
+                    balance.mean_velocity,
+                ));
+            }
+            trial += change;
+        }
+        Err(ModelError::Diverged {
+            time: t1,
+            what: format!(
+                "cavity pressure iteration did not converge (predicted pressure {trial:e} Pa after {MAX_CORRECTIONS} evaluations)"
+            ),
+        })
     }
 
     /// Runs until `t_end` (s), calling `observer` after every step.

@@ -21,18 +21,33 @@
 //!   (`u² ≈ (u^n)² + 2u^n Δu`), so one tridiagonal solve per step is second-order in time;
 //!   the time-dependent coefficients use the step averages of `ρ1` and `p1`, and
 //!   `∂ρ1/∂t = (ρ1_new − ρ1_old)/Δt` over the step;
-//! * the tridiagonal system is solved by the Thomas algorithm run from both ends towards
-//!   the middle, which halves its serial dependency chain (≈ 0.1 µs per step at N = 20).
-//!   The constant part of the matrix (the Laplacian stencil) is built once in
-//!   [`Orifice::new`] and all buffers are preallocated, so a step never allocates.
+//! * the tridiagonal system is solved from both ends towards the middle
+//!   ([`crate::model::tridiagonal`]), which halves its serial dependency chain. The
+//!   constant part of the matrix (the Laplacian stencil) is built once in [`Orifice::new`]
+//!   and all buffers are preallocated, so a step never allocates.
 //!
-//! The cavity model couples to this one by a predictor–corrector, so a step is split into
-//! [`Orifice::trial_step`] (repeatable, from the committed state) and [`Orifice::commit`].
-
-use std::f64::consts::PI;
+//! **Coupling.** The end-of-step inlet state comes from the cavity, which needs this step's
+//! mass flow: the coupled step ([`crate::model::actuator`]) solves for the end-of-step
+//! cavity pressure. [`Orifice::linearise`] gives the step at a trial pressure *and* the
+//! derivative of its mean velocity with respect to that pressure: the matrix is factored
+//! once, and the derivative of the solution, A⁻¹(f′ − A′Δu), is one more solve with the
+//! same factors (the matrix depends on the pressure only through ν, a and b, so A′Δu is a
+//! pointwise expression in Δu). The caller then solves the scalar pressure equation and
+//! commits the profile at the pressure it found ([`Orifice::commit_linearised`]), exact to
+//! second order in the distance from the trial pressure. [`Orifice::trial_step`] and
+//! [`Orifice::commit`] are the plain step at a given inlet state.
+//!
+//! The rows of the system (stencil, wall condition, compressibility terms) are written in
+//! one place, `Orifice::factor_eliminate`; the wall node is not an unknown (no slip).
 
 use crate::error::{Result, require_grid, require_positive};
 use crate::model::air::Air;
+use crate::model::lanes::Lanes;
+use crate::model::tridiagonal::Twisted;
+
+mod step;
+
+use step::PairStencil;
 
 /// Smallest accepted grid: the axis node, one interior node and the wall node.
 pub const MIN_POINTS: usize = 3;
@@ -94,27 +109,52 @@ pub struct Orifice {
     compressible: bool,
     /// Node radii, m (length N; the last node is the wall).
     radii: Vec<f64>,
-    /// Quadrature weights giving the cross-section mean as `Σ w_j u_j` (length N).
-    mean_weights: Vec<f64>,
-    /// Laplacian stencil times Δt/2, per unknown (length N−1), s·m⁻²: the constant part of
-    /// the Crank–Nicolson matrix; a step only rescales it by the current ν = μ/ρ̄1. The
-    /// last row's upper entry is zero because the wall value is fixed.
-    lap_lower: Vec<f64>,
-    lap_diag: Vec<f64>,
-    lap_upper: Vec<f64>,
-    /// `lap_lower[j]·lap_upper[j−1]` (length N, zero at both ends): the off-diagonal product
-    /// the elimination needs, so a row's pivot costs one multiply-subtract and a division.
-    lap_product: Vec<f64>,
-    /// Committed profile u1^n, m/s (length N, wall entry always 0).
-    u: Vec<f64>,
-    /// Profile of the last trial step, m/s (length N).
-    u_trial: Vec<f64>,
-    /// Thomas-algorithm scratch: modified upper diagonal and right-hand side.
-    c_prime: Vec<f64>,
-    d_prime: Vec<f64>,
+    /// The constant part of each pair of rows of the step's system (see [`step`]).
+    stencil: Vec<PairStencil>,
+    /// The middle row's: Laplacian stencil times Δt/2 (lower, diagonal, upper) and
+    /// quadrature weight.
+    middle_stencil: [f64; 4],
+    /// Committed profile u1^n at the unknowns, m/s, by pairs of rows, followed by the
+    /// middle row's value in both lanes (the last pair's middle-side neighbour).
+    u: Vec<Lanes>,
+    /// The same profile in natural order, axis to wall (the wall entry always 0).
+    profile: Vec<f64>,
+    /// The Δ-form system's factors.
+    system: Twisted,
+    /// Increment Δu of the last (trial or linearised) step by pairs of rows, m/s, and its
+    /// middle row.
+    delta: Vec<Lanes>,
+    delta_middle: f64,
+    /// Derivative of Δu with respect to the end-of-step inlet pressure, m/s/Pa; valid
+    /// after [`Orifice::linearise`].
+    slope: Vec<Lanes>,
+    slope_middle: f64,
     mean_committed: f64,
-    mean_trial: f64,
-    trial_pending: bool,
+    pending: Pending,
+}
+
+/// The step waiting for a commit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Pending {
+    None,
+    /// A trial step: `delta` holds its increment.
+    Trial {
+        mean: f64,
+    },
+    /// A linearised step: `delta` and `slope` hold its increment and derivative.
+    Linearised {
+        mean: f64,
+        mean_slope: f64,
+    },
+}
+
+/// A step linearised in the end-of-step inlet pressure (see [`Orifice::linearise`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct OrificeLinearisation {
+    /// The step at the trial inlet state.
+    pub step: OrificeStepOutput,
+    /// dŪ1/dp1 at the end of the step, along the given density–pressure relation, m/s/Pa.
+    pub mean_inlet_velocity_slope: f64,
 }
 
 impl Orifice {
@@ -145,30 +185,34 @@ impl Orifice {
             })
             .collect();
 
-        let mean_weights = (0..n)
-            .map(|j| 2.0 * dr * composite_weight(j, intervals) * radii[j] / geometry.radius.powi(2))
-            .collect();
-
+        // Laplacian stencil times Δt/2 and quadrature weight of each unknown: the wall node
+        // is not one (no slip), so the last row has no upper neighbour.
         let half_dt_over_dr2 = 0.5 * dt / (dr * dr);
         let m = intervals;
-        let mut lap_lower = vec![0.0; m];
-        let mut lap_diag = vec![0.0; m];
-        let mut lap_upper = vec![0.0; m];
-        // Axis: symmetric limit ∇²u = 2u''(0), with the ghost node u_{−1} = u_1.
-        lap_diag[0] = -4.0 * half_dt_over_dr2;
-        lap_upper[0] = 4.0 * half_dt_over_dr2;
-        for j in 1..m {
-            // u'' + u'/r with r_j = jΔr: the 1/r term becomes ±1/(2j) on the neighbours.
-            let k = 0.5 / j as f64;
-            lap_lower[j] = (1.0 - k) * half_dt_over_dr2;
-            lap_diag[j] = -2.0 * half_dt_over_dr2;
-            lap_upper[j] = (1.0 + k) * half_dt_over_dr2;
-        }
-        lap_upper[m - 1] = 0.0;
-        let mut lap_product = vec![0.0; m + 1];
-        for j in 1..m {
-            lap_product[j] = lap_lower[j] * lap_upper[j - 1];
-        }
+        let rows: Vec<[f64; 4]> = (0..m)
+            .map(|j| {
+                let weight =
+                    2.0 * dr * composite_weight(j, intervals) * radii[j] / geometry.radius.powi(2);
+                let (lower, diag, upper) = if j == 0 {
+                    // Axis: symmetric limit ∇²u = 2u''(0), with the ghost node u_{−1} = u_1.
+                    (0.0, -4.0, 4.0)
+                } else {
+                    // u'' + u'/r with r_j = jΔr: the 1/r term becomes ±1/(2j) on the neighbours.
+                    let k = 0.5 / j as f64;
+                    (1.0 - k, -2.0, 1.0 + k)
+                };
+                let upper = if j + 1 == m { 0.0 } else { upper };
+                [
+                    lower * half_dt_over_dr2,
+                    diag * half_dt_over_dr2,
+                    upper * half_dt_over_dr2,
+                    weight,
+                ]
+            })
+            .collect();
+        let system = Twisted::new(m);
+        let layout = system.layout();
+        let stencil = PairStencil::build(&layout, &rows);
 
         Ok(Orifice {
             geometry,
@@ -180,18 +224,17 @@ impl Orifice {
             viscosity: air.dynamic_viscosity(),
             compressible: true,
             radii,
-            mean_weights,
-            lap_lower,
-            lap_diag,
-            lap_upper,
-            lap_product,
-            u: vec![0.0; n],
-            u_trial: vec![0.0; n],
-            c_prime: vec![0.0; m],
-            d_prime: vec![0.0; m],
+            stencil,
+            middle_stencil: rows[layout.middle],
+            u: vec![Lanes::default(); layout.pairs + 1],
+            profile: vec![0.0; n],
+            delta: vec![Lanes::default(); layout.pairs],
+            delta_middle: 0.0,
+            slope: vec![Lanes::default(); layout.pairs],
+            slope_middle: 0.0,
+            system,
             mean_committed: 0.0,
-            mean_trial: 0.0,
-            trial_pending: false,
+            pending: Pending::None,
         })
     }
 
@@ -208,156 +251,9 @@ impl Orifice {
         self.compressible
     }
 
-    /// Advances Eq. (11) by one time step from the committed state into an internal buffer,
-    /// without committing, and returns the new mean inlet and outlet (Eq. 10) velocities and
-    /// the mass flow. Calling it again replaces the previous trial; it does not allocate.
-    pub fn trial_step(&mut self, input: &OrificeStepInput) -> OrificeStepOutput {
-        let dt = self.dt;
-        let half_dt = 0.5 * dt;
-        let p2 = self.air.ambient_pressure;
-        let inv_length = self.inv_length;
-        let inv_rho2 = self.inv_ambient_density;
-
-        let rho1 = 0.5 * (input.inlet_density_old + input.inlet_density_new);
-        let inv_rho1 = 1.0 / rho1;
-        let p1 = 0.5 * (input.inlet_pressure_old + input.inlet_pressure_new);
-        let drho1_dt = (input.inlet_density_new - input.inlet_density_old) * self.inv_dt;
-
-        // F(u) = −a u² + b u + s + ν ∇²u, Eq. (11) solved for ∂u1/∂t. Reciprocals are
-        // precomputed: divisions are the slowest operations in a step.
-        let nu = self.viscosity * inv_rho1;
-        let s = (p1 - p2) * inv_length * inv_rho1;
-        let (a, b) = if self.compressible {
-            (
-                // (ρ1 − ρ2)/ρ2 rather than ρ1/ρ2 − 1: exactly zero when the densities agree.
-                (rho1 - self.air.ambient_density) * inv_rho2 * inv_length,
-                0.5 * drho1_dt * inv_rho2,
-            )
-        } else {
-            (0.0, 0.0)
-        };
-
-        let m = self.lap_diag.len();
-        let ll = &self.lap_lower[..m];
-        let ld = &self.lap_diag[..m];
-        let lu = &self.lap_upper[..m];
-        let lp = &self.lap_product[..=m];
-        let u = &self.u[..=m];
-        let cp = &mut self.c_prime[..m];
-        let dp = &mut self.d_prime[..m];
-        let nu2 = nu * nu;
-
-        let coeffs = RowCoefficients {
-            neg_nu: -nu,
-            two_nu: 2.0 * nu,
-            source_dt: s * dt,
-            b_dt: b * dt,
-            a_dt: a * dt,
-            diag0: 1.0 - half_dt * b,
-        };
-        let row = |j: usize| coeffs.row(ll, ld, lu, u, j);
-
-        // Thomas algorithm run from both ends towards the middle row k (a "twisted"
-        // factorisation): the same arithmetic as the one-way sweep, but the two halves form
-        // independent dependency chains that the CPU overlaps, and each row's serial chain
-        // is one multiply-subtract plus one division. Rows above k are eliminated downwards
-        // (x_j = d'_j − c'_j x_{j+1}), rows below k upwards (x_j = e'_j − a'_j x_{j−1});
-        // both store into c_prime/d_prime at their own indices.
-        let k = (m - 1) / 2;
-        let (mut q_top, mut d_top) = (0.0, 0.0); // 1/pivot and d' of the last top row
-        let (mut q_bot, mut e_bot) = (0.0, 0.0); // 1/pivot and e' of the last bottom row
-        for i in 0..k {
-            let j = i;
-            let (lower, diag, upper, rhs) = row(j);
-            let q = 1.0 / (diag - nu2 * lp[j] * q_top);
-            cp[j] = upper * q;
-            d_top = (rhs - lower * d_top) * q;
-            dp[j] = d_top;
-            q_top = q;
-
-            let j = m - 1 - i;
-            let (lower, diag, upper, rhs) = row(j);
-            let q = 1.0 / (diag - nu2 * lp[j + 1] * q_bot);
-            cp[j] = lower * q;
-            e_bot = (rhs - upper * e_bot) * q;
-            dp[j] = e_bot;
-            q_bot = q;
-        }
-        // With an even row count the bottom half has one row more.
-        for j in (k + 1..m - k).rev() {
-            let (lower, diag, upper, rhs) = row(j);
-            let q = 1.0 / (diag - nu2 * lp[j + 1] * q_bot);
-            cp[j] = lower * q;
-            e_bot = (rhs - upper * e_bot) * q;
-            dp[j] = e_bot;
-            q_bot = q;
-        }
-
-        // Middle row: substitute both neighbours' elimination relations. k + 1 < m always
-        // holds; with m = 2 there is no row above (k = 0), whose zeroed state then
-        // contributes nothing (and lap_lower[0] = 0 anyway).
-        let (lower, diag, upper, rhs) = row(k);
-        let c_above = if k > 0 { cp[k - 1] } else { 0.0 };
-        let a_below = cp[k + 1];
-        let x_mid =
-            (rhs - lower * d_top - upper * e_bot) / (diag - lower * c_above - upper * a_below);
-
-        // Back substitution outwards from the middle, accumulating the cross-section mean.
-        let ut = &mut self.u_trial[..=m];
-        let w = &self.mean_weights[..=m];
-        ut[m] = 0.0;
-        let v = u[k] + x_mid;
-        ut[k] = v;
-        let mut mean_top = w[k] * v;
-        let mut mean_bot = 0.0;
-        let (mut x_top, mut x_bot) = (x_mid, x_mid);
-        for i in 1..=k {
-            let j = k - i;
-            x_top = dp[j] - cp[j] * x_top;
-            let v = u[j] + x_top;
-            ut[j] = v;
-            mean_top += w[j] * v;
-
-            let j = k + i;
-            x_bot = dp[j] - cp[j] * x_bot;
-            let v = u[j] + x_bot;
-            ut[j] = v;
-            mean_bot += w[j] * v;
-        }
-        for j in 2 * k + 1..m {
-            x_bot = dp[j] - cp[j] * x_bot;
-            let v = u[j] + x_bot;
-            ut[j] = v;
-            mean_bot += w[j] * v;
-        }
-        let mean = mean_top + mean_bot;
-        self.mean_trial = mean;
-        self.trial_pending = true;
-
-        let rho1_new = input.inlet_density_new;
-        let area = PI * self.geometry.radius * self.geometry.radius;
-        OrificeStepOutput {
-            mean_inlet_velocity: mean,
-            // Eq. (10) with the precomputed 1/ρ2 (same expression as `outlet_velocity`).
-            mean_outlet_velocity: (rho1_new * mean - 0.5 * self.geometry.length * drho1_dt)
-                * inv_rho2,
-            inlet_mass_flow: rho1_new * area * mean,
-        }
-    }
-
-    /// Accepts the last trial step as the new committed state. Without a trial step since the
-    /// last commit (or reset) it does nothing, so a doubled call cannot advance twice.
-    pub fn commit(&mut self) {
-        if self.trial_pending {
-            std::mem::swap(&mut self.u, &mut self.u_trial);
-            self.mean_committed = self.mean_trial;
-            self.trial_pending = false;
-        }
-    }
-
     /// Committed inlet velocity u1 at the nodes, m/s (axis first, wall last).
     pub fn profile(&self) -> &[f64] {
-        &self.u
+        &self.profile
     }
 
     /// Node radii, m (uniform, from 0 to R_o).
@@ -372,11 +268,12 @@ impl Orifice {
 
     /// Returns the flow to rest and discards any pending trial step.
     pub fn reset(&mut self) {
-        self.u.fill(0.0);
-        self.u_trial.fill(0.0);
+        self.u.fill(Lanes::default());
+        self.profile.fill(0.0);
+        self.delta.fill(Lanes::default());
+        self.slope.fill(Lanes::default());
         self.mean_committed = 0.0;
-        self.mean_trial = 0.0;
-        self.trial_pending = false;
+        self.pending = Pending::None;
     }
 
     /// Orifice dimensions.
@@ -403,40 +300,6 @@ impl Orifice {
     /// the continuum model (no slip) holds for Kn < 0.01.
     pub fn knudsen_number(&self) -> f64 {
         self.air.mean_free_path / (2.0 * self.geometry.radius)
-    }
-}
-
-/// Per-step scalars of the Δ-form system `[I − (Δt/2) J] Δu = Δt F(u^n)`, where
-/// `F(u) = −a u² + b u + s + ν∇²u` is Eq. (11) solved for `∂u1/∂t` and
-/// `J = ν∇² + diag(b − 2a u^n)` its Jacobian; folded so each row needs few operations.
-struct RowCoefficients {
-    /// −ν.
-    neg_nu: f64,
-    /// 2ν (the stencil already carries Δt/2).
-    two_nu: f64,
-    /// s·Δt.
-    source_dt: f64,
-    /// b·Δt.
-    b_dt: f64,
-    /// a·Δt.
-    a_dt: f64,
-    /// 1 − b·Δt/2, the part of the diagonal shared by all rows.
-    diag0: f64,
-}
-
-impl RowCoefficients {
-    /// Row `j`: (lower, diagonal, upper, right-hand side). The wall value `u_m` is zero at
-    /// both levels, so its column drops out; `lap_lower[0] = 0`, so the clamped `u[j − 1]`
-    /// at `j = 0` is never used. Forced inline: as a call it spills the solver state.
-    #[inline(always)]
-    fn row(&self, ll: &[f64], ld: &[f64], lu: &[f64], u: &[f64], j: usize) -> (f64, f64, f64, f64) {
-        let uj = u[j];
-        let lap = ll[j] * u[j.saturating_sub(1)] + ld[j] * uj + lu[j] * u[j + 1];
-        // Δt·F(u^n) = 2ν·(Δt/2)∇²u + Δt·(s + b u − a u²).
-        let rhs = self.two_nu * lap + (self.source_dt + uj * (self.b_dt - self.a_dt * uj));
-        // 1 − (Δt/2)(ν∇²|_jj + b − 2a u_j).
-        let diag = self.diag0 + self.neg_nu * ld[j] + self.a_dt * uj;
-        (self.neg_nu * ll[j], diag, self.neg_nu * lu[j], rhs)
     }
 }
 
