@@ -30,6 +30,15 @@ pub enum ModelError {
     /// A linear system could not be factored (singular or not positive definite).
     #[error("linear solver failed: {0}")]
     Singular(String),
+    /// The caller asked a run to stop ([`Actuator::run_cancellable`]) and it did, at
+    /// simulated time `time`, s.
+    ///
+    /// [`Actuator::run_cancellable`]: crate::model::actuator::Actuator::run_cancellable
+    #[error("simulation cancelled at t = {} s", short(*time))]
+    Cancelled {
+        /// Simulated time at which the run stopped, s.
+        time: f64,
+    },
 }
 
 /// A number to 6 significant digits in exponent form (`1.6e-4`, not

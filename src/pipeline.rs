@@ -31,14 +31,14 @@ pub fn ensure_dir(dir: &Path) -> Result<(), OutputError> {
     })
 }
 
-/// Creates `dir` and its sections folder and removes the temporaries a killed run
-/// left there; returns the temporaries removed.
+/// Creates `dir` and removes the temporaries a killed run left there and in its
+/// sections folder; returns the temporaries removed. The sections folder itself is
+/// made by the first study written ([`write_study`]), so a run stopped before any study
+/// finished leaves no empty folder.
 pub fn prepare_output_dir(dir: &Path) -> Result<Vec<PathBuf>, OutputError> {
     ensure_dir(dir)?;
-    let sections = dir.join(SECTIONS_DIR);
-    ensure_dir(&sections)?;
     let mut removed = remove_stale_temporaries(dir);
-    removed.extend(remove_stale_temporaries(&sections));
+    removed.extend(remove_stale_temporaries(&dir.join(SECTIONS_DIR)));
     Ok(removed)
 }
 

@@ -54,29 +54,52 @@ impl ResponseSettings {
     }
 }
 
-/// Least-squares amplitude of the ω-component of `xs` sampled at `ts`.
-fn fitted_amplitude(ts: &[f64], xs: &[f64], omega: f64) -> f64 {
-    // Normal equations of x ≈ a sin + b cos + c.
-    let mut m = nalgebra::Matrix3::<f64>::zeros();
-    let mut r = nalgebra::Vector3::<f64>::zeros();
-    for (t, x) in ts.iter().zip(xs) {
-        let basis = nalgebra::Vector3::new((omega * t).sin(), (omega * t).cos(), 1.0);
-        m += basis * basis.transpose();
-        r += basis * *x;
+/// The least-squares fit x ≈ a sin ωt + b cos ωt + c of several outputs, accumulated one
+/// sample at a time (the normal equations): no history is kept, however many samples
+/// the measured periods hold.
+struct SineFit<const K: usize> {
+    omega: f64,
+    normal: nalgebra::Matrix3<f64>,
+    rhs: [nalgebra::Vector3<f64>; K],
+}
+
+impl<const K: usize> SineFit<K> {
+    fn new(omega: f64) -> Self {
+        SineFit {
+            omega,
+            normal: nalgebra::Matrix3::zeros(),
+            rhs: [nalgebra::Vector3::zeros(); K],
+        }
     }
-    match m.lu().solve(&r) {
-        Some(c) => c[0].hypot(c[1]),
-        None => f64::NAN,
+
+    /// Adds the outputs `xs` sampled at `t`.
+    fn push(&mut self, t: f64, xs: [f64; K]) {
+        let basis = nalgebra::Vector3::new((self.omega * t).sin(), (self.omega * t).cos(), 1.0);
+        self.normal += basis * basis.transpose();
+        for (r, x) in self.rhs.iter_mut().zip(xs) {
+            *r += basis * x;
+        }
+    }
+
+    /// The fitted amplitude √(a² + b²) of each output (NaN when singular).
+    fn amplitudes(&self) -> [f64; K] {
+        let lu = self.normal.lu();
+        self.rhs.map(|r| match lu.solve(&r) {
+            Some(c) => c[0].hypot(c[1]),
+            None => f64::NAN,
+        })
     }
 }
 
 /// Steady-state response of `device` to a sine of `amplitude` V at `frequency` Hz.
+/// `stop` is polled during the run ([`Actuator::run_cancellable`]).
 pub fn steady_response(
     device: &Device,
     config: SimulationConfig,
     amplitude: f64,
     frequency: f64,
     settings: ResponseSettings,
+    stop: &dyn Fn() -> bool,
 ) -> Result<ResponsePoint> {
     let mut actuator = Actuator::new(device.clone(), config)?;
     let drive = Waveform::Sine {
@@ -85,26 +108,28 @@ pub fn steady_response(
     };
     let t_measure = settings.settle_time;
     let t_end = t_measure + settings.periods as f64 / frequency;
-    let mut ts = vec![];
-    let mut centre = vec![];
-    let mut rate = vec![];
-    let mut jet = vec![];
+    let mut fit = SineFit::<3>::new(2.0 * PI * frequency);
     let mut jet_max = f64::NEG_INFINITY;
-    actuator.run(&drive, t_end, &mut |s: &Sample, _: &Actuator| {
-        if s.time >= t_measure {
-            ts.push(s.time);
-            centre.push(s.centre_deflection);
-            rate.push(s.swept_volume_rate);
-            jet.push(s.jet_velocity);
-            jet_max = jet_max.max(s.jet_velocity);
-        }
-    })?;
-    let omega = 2.0 * PI * frequency;
+    actuator.run_cancellable(
+        &drive,
+        t_end,
+        &mut |s: &Sample, _: &Actuator| {
+            if s.time >= t_measure {
+                fit.push(
+                    s.time,
+                    [s.centre_deflection, s.swept_volume_rate, s.jet_velocity],
+                );
+                jet_max = jet_max.max(s.jet_velocity);
+            }
+        },
+        stop,
+    )?;
+    let [centre_deflection, volume_rate, jet_velocity] = fit.amplitudes();
     Ok(ResponsePoint {
         frequency,
-        centre_deflection: fitted_amplitude(&ts, &centre, omega),
-        volume_rate: fitted_amplitude(&ts, &rate, omega),
-        jet_velocity: fitted_amplitude(&ts, &jet, omega),
+        centre_deflection,
+        volume_rate,
+        jet_velocity,
         jet_velocity_max: jet_max,
     })
 }
@@ -116,6 +141,7 @@ pub fn ring_down_frequency(
     device: &Device,
     config: SimulationConfig,
     cycles: usize,
+    stop: &dyn Fn() -> bool,
 ) -> Result<f64> {
     let plate = Plate::new(device.plate_spec(config.diaphragm_nodes))?;
     let modal = modal_analysis(&plate, 1)?;
@@ -128,14 +154,19 @@ pub fn ring_down_frequency(
     let mut crossings = vec![];
     let mut prev = (0.0, w[0]);
     let t_end = (cycles as f64 + 1.5) / mode.frequency_hz;
-    actuator.run(&Waveform::Off, t_end, &mut |s: &Sample, _: &Actuator| {
-        let (t0, x0) = prev;
-        let x1 = s.centre_deflection;
-        if x0 < 0.0 && x1 >= 0.0 {
-            crossings.push(t0 + (s.time - t0) * (-x0) / (x1 - x0));
-        }
-        prev = (s.time, x1);
-    })?;
+    actuator.run_cancellable(
+        &Waveform::Off,
+        t_end,
+        &mut |s: &Sample, _: &Actuator| {
+            let (t0, x0) = prev;
+            let x1 = s.centre_deflection;
+            if x0 < 0.0 && x1 >= 0.0 {
+                crossings.push(t0 + (s.time - t0) * (-x0) / (x1 - x0));
+            }
+            prev = (s.time, x1);
+        },
+        stop,
+    )?;
     if crossings.len() < 2 {
         return Ok(f64::NAN);
     }

@@ -66,6 +66,7 @@ impl PeakSettling {
 }
 
 /// Drives `device` with a sine of `amplitude` V at `frequency` Hz until periodic.
+/// `stop` is polled during the run ([`Actuator::run_cancellable`]).
 pub fn periodic_peaks(
     device: &Device,
     config: SimulationConfig,
@@ -73,6 +74,7 @@ pub fn periodic_peaks(
     frequency: f64,
     tolerance: f64,
     max_periods: usize,
+    stop: &dyn Fn() -> bool,
 ) -> Result<PeriodicPeaks> {
     let mut actuator = Actuator::new(device.clone(), config)?;
     let drive = Waveform::Sine {
@@ -98,7 +100,7 @@ pub fn periodic_peaks(
         p.jet_min = f64::INFINITY;
         p.volume_rate_max = f64::NEG_INFINITY;
         p.centre_deflection_max = f64::NEG_INFINITY;
-        actuator.run(
+        actuator.run_cancellable(
             &drive,
             k as f64 * period,
             &mut |s: &Sample, _: &Actuator| {
@@ -107,6 +109,7 @@ pub fn periodic_peaks(
                 p.volume_rate_max = p.volume_rate_max.max(s.swept_volume_rate);
                 p.centre_deflection_max = p.centre_deflection_max.max(s.centre_deflection);
             },
+            stop,
         )?;
         let settled = settling.push(p.jet_max);
         peaks = p;

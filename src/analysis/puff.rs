@@ -23,13 +23,17 @@ pub struct PuffPeak {
 }
 
 /// Runs a step of `amplitude` V (or, with `environment = RigidDiaphragm`, the free
-/// response from `config.initial_cavity_pressure`) until the peak is past.
+/// response from `config.initial_cavity_pressure`) until the peak is past. `stop` is
+/// polled every [`Actuator::poll_interval`] steps ([`ModelError::Cancelled`] when true).
+///
+/// [`ModelError::Cancelled`]: crate::error::ModelError::Cancelled
 pub fn puff_peak(
     device: &Device,
     config: SimulationConfig,
     amplitude: f64,
     settle_time: f64,
     max_time: f64,
+    stop: &dyn Fn() -> bool,
 ) -> Result<PuffPeak> {
     let mut actuator = Actuator::new(device.clone(), config)?;
     let drive = if config.environment == Environment::RigidDiaphragm {
@@ -46,6 +50,11 @@ pub fn puff_peak(
         simulated: 0.0,
     };
     loop {
+        if actuator.poll_due() && stop() {
+            return Err(crate::error::ModelError::Cancelled {
+                time: actuator.time(),
+            });
+        }
         let s = *actuator.step(&drive)?;
         if s.jet_velocity > peak.jet_max {
             peak.jet_max = s.jet_velocity;

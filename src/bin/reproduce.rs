@@ -31,6 +31,10 @@ struct Args {
     /// List the studies and exit.
     #[arg(long)]
     list: bool,
+    /// Run studies whose estimated work is over the limits (10⁹ time steps, 1 GiB of
+    /// recordings, 10 minutes of computing), as if every file said `allow_long_run = true`.
+    #[arg(long)]
+    allow_long: bool,
     /// Stream every study to a rerun viewer: the one listening on the default port, or
     /// a new one spawned from the `rerun` executable on PATH.
     #[cfg(feature = "rerun")]
@@ -47,8 +51,9 @@ struct Args {
     save_rrd: Option<PathBuf>,
 }
 
-/// Set by Ctrl-C / SIGTERM / SIGHUP: studies stop at their next point, finished
-/// outputs are still written, then the run exits with 130.
+/// Set by Ctrl-C / SIGTERM / SIGHUP: the studies' runs poll it inside their time loops
+/// and stop within milliseconds, finished outputs are still written, then the run exits
+/// with 130.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// What results.json and the recording say of a study the interrupt stopped.
@@ -208,8 +213,10 @@ fn prepare_output_dir(out: &Path) -> Result<()> {
     Ok(())
 }
 
-/// A first signal asks the studies to stop; a second one ends the process at once
-/// (a temporary being written may then remain: the next run removes it).
+/// One signal stops the studies (every run polls the flag inside its time loop, so
+/// they end within milliseconds), writes what finished and exits with 130. A second one
+/// ends the process at once (a temporary being written may then remain: the next run
+/// removes it).
 fn install_interrupt_handler() {
     let _ = ctrlc::set_handler(|| {
         if INTERRUPTED.swap(true, Ordering::Relaxed) {
@@ -224,8 +231,11 @@ fn install_interrupt_handler() {
 fn load_experiments(args: &Args) -> Result<(Vec<Experiment>, usize)> {
     let mut load_failures = 0;
     let mut experiments = vec![];
+    let options = experiment::LoadOptions {
+        allow_long: args.allow_long,
+    };
     for path in experiment_files(args)? {
-        match experiment::load(&path) {
+        match experiment::load_with(&path, options) {
             Ok(e) => experiments.push(e),
             Err(e) => {
                 load_failures += 1;
@@ -439,13 +449,15 @@ mod recording {
             return HashMap::new();
         }
         let settings = TraceSettings::default();
+        let stop = || super::INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed);
         outcomes
             .par_iter()
             .filter(|(_, o, _)| matches!(o, Outcome::Done(_)))
             .map(|(i, _, _)| {
                 (
                     *i,
-                    trace::record(&experiments[*i], &settings).map_err(|e| e.to_string()),
+                    trace::record_cancellable(&experiments[*i], &settings, &stop)
+                        .map_err(|e| e.to_string()),
                 )
             })
             .collect()

@@ -16,7 +16,10 @@ use super::check::Checker;
 use super::diagnostics::parse_structure;
 use super::problem::Report;
 pub use super::problem::{Excerpt, Problem};
+use super::estimate::Limits;
 use super::spec::ExperimentFile;
+use super::studies::estimate_kind;
+use crate::model::device::Device;
 use super::spec::device::push_model_error;
 pub use super::spec::device::{MAX_D31_PM_PER_V, build_device};
 pub use super::spec::drive::{drive_amplitude, waveform};
@@ -52,19 +55,47 @@ pub struct Experiment {
     pub path: PathBuf,
     /// Its contents.
     pub file: ExperimentFile,
+    /// The loader was told to accept any estimated cost ([`LoadOptions::allow_long`]);
+    /// [`run`](super::run) honours it too.
+    pub allow_long: bool,
+}
+
+/// How the loader judges a file beyond its own contents.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Accept a study whose estimated work is over the limits, as if the file said
+    /// `allow_long_run = true` (`reproduce --allow-long`).
+    pub allow_long: bool,
 }
 
 /// Reads and checks an experiment file.
 pub fn load(path: &Path) -> Result<Experiment, ExperimentError> {
+    load_with(path, LoadOptions::default())
+}
+
+/// Reads and checks an experiment file under `options`.
+pub fn load_with(path: &Path, options: LoadOptions) -> Result<Experiment, ExperimentError> {
     let text = std::fs::read_to_string(path).map_err(|source| ExperimentError::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    parse(&text, path)
+    parse_with(&text, path, options)
 }
 
 /// Parses and checks experiment text (`path` names it in errors).
 pub fn parse(text: &str, path: &Path) -> Result<Experiment, ExperimentError> {
+    parse_with(text, path, LoadOptions::default())
+}
+
+/// Parses and checks experiment text under `options`. The last pass estimates the
+/// study's work ([`studies::estimate_kind`](super::studies::estimate_kind)): its time
+/// step and durations against the device's time scales, and its cost against the
+/// limits ([`Limits`]).
+pub fn parse_with(
+    text: &str,
+    path: &Path,
+    options: LoadOptions,
+) -> Result<Experiment, ExperimentError> {
     let invalid = |problems| ExperimentError::Invalid {
         path: path.to_path_buf(),
         problems,
@@ -83,17 +114,34 @@ pub fn parse(text: &str, path: &Path) -> Result<Experiment, ExperimentError> {
     file.device.check_geometry(&mut c);
     if structural.is_empty() && c.problems.is_empty() {
         // Building the device catches what only the model knows.
-        if let Err(e) = build_device(&file.device, file.grid.diaphragm_nodes) {
-            push_model_error(&mut c, &e);
+        match build_device(&file.device, file.grid.diaphragm_nodes) {
+            Ok(device) => check_work(&file, &device, options, &mut c),
+            Err(e) => push_model_error(&mut c, &e),
         }
     }
     if structural.is_empty() && c.problems.is_empty() {
         return Ok(Experiment {
             path: path.to_path_buf(),
             file,
+            allow_long: options.allow_long,
         });
     }
     Err(invalid(merge(structural, c.problems)))
+}
+
+/// The estimate's problems (time step, durations) and, over the limits, the refusal.
+fn check_work(file: &ExperimentFile, device: &Device, options: LoadOptions, c: &mut Checker<'_>) {
+    let Some(estimate) = estimate_kind(file, device) else {
+        return;
+    };
+    for (field, message) in &estimate.problems {
+        c.push(field.as_str(), message.as_str());
+    }
+    if let Some(why) =
+        Limits::for_file(file, options.allow_long).and_then(|limits| estimate.refusal(&limits))
+    {
+        c.push(estimate.refusal_field(), why);
+    }
 }
 
 /// With structural problems the checks ran on a stand-in; only what they say about

@@ -7,6 +7,7 @@
 
 pub mod check;
 pub mod diagnostics;
+pub mod estimate;
 pub mod load;
 pub mod problem;
 pub mod schema;
@@ -18,7 +19,7 @@ use crate::error::ModelError;
 use crate::figure::Figure;
 use crate::model::regime::{Conditions, regime_warnings};
 use crate::output::results::Quantity;
-pub use load::{Experiment, ExperimentError, load, parse};
+pub use load::{Experiment, ExperimentError, LoadOptions, load, load_with, parse, parse_with};
 use spec::StudyKind;
 use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
@@ -58,6 +59,15 @@ pub enum StudyError {
     /// Cancelled by the caller.
     #[error("study `{0}` was cancelled")]
     Cancelled(String),
+    /// Refused before it ran: its estimated work is over the limits
+    /// ([`estimate::Limits`]) and nothing accepted the cost.
+    #[error("study `{study}`: {message}")]
+    Refused {
+        /// Study id.
+        study: String,
+        /// The estimate, what drives it and how to proceed.
+        message: String,
+    },
 }
 
 /// Progress reporting and cancellation, implemented by the caller (a terminal
@@ -107,12 +117,21 @@ impl Context<'_> {
         &self.experiment.file.id
     }
 
-    /// Wraps a model error with the study id.
+    /// Wraps a model error with the study id (a cancelled run is `Cancelled`).
     pub fn model_error(&self, source: ModelError) -> StudyError {
-        StudyError::Model {
-            study: self.id().to_string(),
-            source,
+        match source {
+            ModelError::Cancelled { .. } => StudyError::Cancelled(self.id().to_string()),
+            source => StudyError::Model {
+                study: self.id().to_string(),
+                source,
+            },
         }
+    }
+
+    /// True when the caller wants the study stopped: what the studies hand the core's
+    /// runs as their stop request (`&|| ctx.cancelled()`).
+    pub fn cancelled(&self) -> bool {
+        self.progress.cancelled()
     }
 
     /// An analysis error of this study.
@@ -198,14 +217,55 @@ pub fn file_regime_warnings(experiment: &Experiment) -> Vec<String> {
         .unwrap_or_default()
 }
 
+/// The estimate of a study's work ([`studies::estimate_kind`]) and, when its time step
+/// or durations are wrong for the device or it is over the limits the experiment runs
+/// under ([`estimate::Limits::for_file`]), why it is refused (what the loader reports
+/// of the same file, field by field).
+pub fn estimate_work(
+    experiment: &Experiment,
+) -> Result<(estimate::Estimate, Option<String>), StudyError> {
+    let ctx = Context {
+        experiment,
+        progress: &NoProgress,
+    };
+    let device = ctx.device()?;
+    let file = &experiment.file;
+    let estimate = studies::estimate_kind(file, &device)
+        .ok_or_else(|| ctx.analysis_error(format!("missing [{}] table", file.kind.name())))?;
+    let mut reasons: Vec<String> = estimate
+        .problems
+        .iter()
+        .map(|(field, message)| format!("`{field}` {message}"))
+        .collect();
+    if let Some(why) = estimate::Limits::for_file(file, experiment.allow_long)
+        .and_then(|limits| estimate.refusal(&limits))
+    {
+        reasons.push(format!("`{}`: {why}", estimate.refusal_field()));
+    }
+    let refusal = (!reasons.is_empty()).then(|| reasons.join("; "));
+    Ok((estimate, refusal))
+}
+
 /// Runs a study and compares its quantities with the file's references. The regime
 /// warnings of the file's device come first in the output's warnings, then the
 /// study's own (duplicates removed).
+///
+/// Before anything runs, the study's work is estimated: over the limits (and not
+/// accepted by the file or the loader's options) it is [`StudyError::Refused`], else
+/// the estimate's progress total goes to [`Progress::set_total`].
 pub fn run(experiment: &Experiment, progress: &dyn Progress) -> Result<StudyOutput, StudyError> {
     let ctx = Context {
         experiment,
         progress,
     };
+    let (estimate, refusal) = estimate_work(experiment)?;
+    if let Some(message) = refusal {
+        return Err(StudyError::Refused {
+            study: ctx.id().to_string(),
+            message,
+        });
+    }
+    progress.set_total(estimate.progress_total);
     let regime = file_regime_warnings(experiment);
     let mut out = studies::run_kind(&ctx)?;
     let own = std::mem::take(&mut out.warnings);

@@ -434,14 +434,52 @@ impl Actuator {
         t_end: f64,
         observer: &mut impl Observer,
     ) -> Result<()> {
+        self.run_cancellable(drive, t_end, observer, &|| false)
+    }
+
+    /// [`run`](Self::run), asking `stop` every [`poll_interval`](Self::poll_interval)
+    /// steps whether to go on: when it says true the run ends with
+    /// [`ModelError::Cancelled`] (the state is that of a finished step, so the run may
+    /// be resumed). A poll is one indirect call per few thousand steps: nothing
+    /// measurable (`benches/cancellation.rs`).
+    pub fn run_cancellable(
+        &mut self,
+        drive: &Waveform,
+        t_end: f64,
+        observer: &mut impl Observer,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<()> {
         drive.validate()?;
         let steps = ((t_end - self.sample.time) / self.config.dt)
             .round()
             .max(0.0) as u64;
-        for _ in 0..steps {
+        let poll = self.poll_interval();
+        for k in 0..steps {
+            if k % poll == 0 && stop() {
+                return Err(ModelError::Cancelled {
+                    time: self.sample.time,
+                });
+            }
             self.step(drive)?;
             observer.observe(&self.sample, self);
         }
         Ok(())
+    }
+
+    /// Steps between two polls of a cancellable run: about 2²⁰ node-steps (N_d + N_o per
+    /// step), at most 4096, so that a poll comes every ~1-10 ms of computing on any grid
+    /// (a coupled step costs ≈ 0.1 µs + 0.015 µs per node, README "Speed") and a
+    /// cancelled run stops well within 100 ms. A loop that calls [`step`](Self::step)
+    /// itself polls with [`poll_due`](Self::poll_due).
+    pub fn poll_interval(&self) -> u64 {
+        let nodes = (self.config.diaphragm_nodes + self.config.orifice_nodes).max(1) as u64;
+        ((1u64 << 20) / nodes).clamp(1, 4096)
+    }
+
+    /// True on the steps where a loop of [`step`](Self::step) calls should poll its
+    /// stop request (every [`poll_interval`](Self::poll_interval) steps, the first
+    /// included).
+    pub fn poll_due(&self) -> bool {
+        self.steps % self.poll_interval() == 0
     }
 }

@@ -225,6 +225,16 @@ fn step_duration(
 
 /// Runs the representative simulation of `experiment` and keeps a decimated record.
 pub fn record(experiment: &Experiment, settings: &TraceSettings) -> Result<Trace, StudyError> {
+    record_cancellable(experiment, settings, &|| false)
+}
+
+/// [`record`], polling `stop` inside the run (a true answer ends it with
+/// `StudyError::Cancelled`).
+pub fn record_cancellable(
+    experiment: &Experiment,
+    settings: &TraceSettings,
+    stop: &dyn Fn() -> bool,
+) -> Result<Trace, StudyError> {
     let ctx = Context {
         experiment,
         progress: &NoProgress,
@@ -271,7 +281,12 @@ pub fn record(experiment: &Experiment, settings: &TraceSettings) -> Result<Trace
         }
     };
     actuator
-        .run(&plan.waveform, steps as f64 * plan.config.dt, &mut observer)
+        .run_cancellable(
+            &plan.waveform,
+            steps as f64 * plan.config.dt,
+            &mut observer,
+            stop,
+        )
         .map_err(|e| ctx.model_error(e))?;
     Ok(Trace {
         plan,

@@ -25,6 +25,14 @@ pub struct ExperimentFile {
     /// Order in the report and the viewer (lower first).
     #[serde(default)]
     pub order: i32,
+    /// Run even when the study's estimated work is over the limits
+    /// (`experiment::estimate::Limits`): the user has seen the estimate and accepts it.
+    #[serde(default)]
+    pub allow_long_run: bool,
+    /// The most time steps this study may take, in place of the default limit of 10⁹
+    /// (the projected-time limit is then lifted too; the memory limit stays).
+    #[serde(default)]
+    pub max_steps: Option<u64>,
     /// The device simulated.
     pub device: DeviceSpec,
     /// Drive waveform.
@@ -151,6 +159,11 @@ impl ExperimentFile {
                     f.id
                 ),
             );
+        }
+        if let Some(n) = f.max_steps
+            && n == 0
+        {
+            c.push("max_steps", "is 0; must be an integer >= 1");
         }
         self.device.check(c);
         self.drive.check(c);

@@ -3,6 +3,8 @@
 //! * `compute.rs` — the physics: runs the model and returns the kind's result, a
 //!   serialisable struct holding every number the study found (no formatting, no
 //!   figure types);
+//! * `estimate.rs` — the work `compute` will do, from the spec and the device alone
+//!   ([`Estimate`]): what the loader and [`run`] hold to the limits before anything runs;
 //! * `figures.rs`, `report.rs`, `quantities.rs` — pure functions of that result (and
 //!   the experiment file): the figures, the Markdown section and its warnings, the
 //!   headline numbers;
@@ -23,9 +25,11 @@ pub mod pzt_sizing;
 pub mod resonance;
 pub mod step_response;
 
+use crate::experiment::estimate::Estimate;
 use crate::experiment::spec::{ExperimentFile, StudyKind};
 use crate::experiment::{Context, StudyError, StudyOutput};
 use crate::figure::Figure;
+use crate::model::device::Device;
 use crate::output::results::Quantity;
 use serde::Serialize;
 
@@ -33,9 +37,8 @@ use serde::Serialize;
 ///
 /// Only [`compute`](Study::compute) runs the model; the presentation functions get the
 /// finished result and may not fail, so a result can be shown again (or differently)
-/// without simulating anything. A kind whose work is worth bounding in advance (the
-/// "estimated work" of steps, simulations or samples a spec needs) gets that as one
-/// more function of the spec here, beside `compute`.
+/// without simulating anything. [`estimate`](Study::estimate) says beforehand how much
+/// work `compute` will be, so that no file runs unannounced for hours.
 pub trait Study {
     /// The kind's table in the experiment file.
     type Spec;
@@ -47,6 +50,12 @@ pub trait Study {
 
     /// Runs the model: the only part that simulates, reports progress and may fail.
     fn compute(ctx: &Context<'_>, spec: &Self::Spec) -> Result<Self::Result, StudyError>;
+
+    /// The work `compute` will do (time steps, simulations, recorded samples and their
+    /// memory, the progress total) and the problems of its time step and durations
+    /// against `device`'s time scales, from the spec alone: no simulation runs.
+    /// `device` is the file's own, already built by the loader.
+    fn estimate(file: &ExperimentFile, device: &Device, spec: &Self::Spec) -> Estimate;
 
     /// The figures, the study's main figure first (`figures/<id>.png`).
     fn figures(file: &ExperimentFile, spec: &Self::Spec, result: &Self::Result) -> Vec<Figure>;
@@ -65,7 +74,8 @@ pub trait Study {
 }
 
 /// Implements [`Study`] for a kind whose folder has the usual shape: `compute::compute`,
-/// `figures::figures`, `quantities::quantities` and `report::report` (and, when a
+/// `estimate::estimate`, `figures::figures`, `quantities::quantities` and
+/// `report::report` (and, when a
 /// warnings function is named, `report::<that>`), each with the signature of the trait
 /// method it stands for. `table` is the kind's field of [`ExperimentFile`].
 ///
@@ -93,6 +103,14 @@ macro_rules! study_kind {
                 spec: &$spec,
             ) -> Result<$result, $crate::experiment::StudyError> {
                 compute::compute(ctx, spec)
+            }
+
+            fn estimate(
+                file: &$crate::experiment::spec::ExperimentFile,
+                device: &$crate::model::device::Device,
+                spec: &$spec,
+            ) -> $crate::experiment::estimate::Estimate {
+                estimate::estimate(file, device, spec)
             }
 
             fn figures(
@@ -164,5 +182,30 @@ pub fn run_kind(ctx: &Context<'_>) -> Result<StudyOutput, StudyError> {
         StudyKind::FrequencyResponse => run::<frequency_response::FrequencyResponse>(ctx),
         StudyKind::Demands => run::<demands::Demands>(ctx),
         StudyKind::Design => design::run(ctx),
+    }
+}
+
+/// The estimate of a study of kind `S` (None without the kind's table).
+pub fn estimate<S: Study>(file: &ExperimentFile, device: &Device) -> Option<Estimate> {
+    S::spec(file).map(|spec| S::estimate(file, device, spec))
+}
+
+/// The estimate of the file's study (None without its kind's table, which the loader
+/// reports on its own).
+pub fn estimate_kind(file: &ExperimentFile, device: &Device) -> Option<Estimate> {
+    match file.kind {
+        StudyKind::Resonance => estimate::<resonance::Resonance>(file, device),
+        StudyKind::Crossing => estimate::<crossing::Crossing>(file, device),
+        StudyKind::StepResponse => estimate::<step_response::StepResponse>(file, device),
+        StudyKind::HelmholtzThreshold => {
+            estimate::<helmholtz_threshold::HelmholtzThreshold>(file, device)
+        }
+        StudyKind::OptimumScaling => estimate::<optimum_scaling::OptimumScaling>(file, device),
+        StudyKind::PztSizing => estimate::<pzt_sizing::PztSizing>(file, device),
+        StudyKind::FrequencyResponse => {
+            estimate::<frequency_response::FrequencyResponse>(file, device)
+        }
+        StudyKind::Demands => estimate::<demands::Demands>(file, device),
+        StudyKind::Design => design::estimate(file, device),
     }
 }

@@ -77,7 +77,7 @@ pub fn resolve_frequency(
             let settings = ResponseSettings::for_decay_rate(decay.max(1e-3 * f_n), 4);
             let (f, _) = golden_max(
                 |f| {
-                    steady_response(device, cfg, amplitude, f, settings)
+                    steady_response(device, cfg, amplitude, f, settings, &|| ctx.cancelled())
                         .map(|p| p.centre_deflection)
                 },
                 0.5 * f_n,

@@ -109,6 +109,8 @@ struct Setup<'a> {
     grid: &'a GridSpec,
     amplitude: f64,
     frequency: f64,
+    /// The caller's stop request, polled inside every run.
+    stop: &'a (dyn Fn() -> bool + Sync),
 }
 
 impl Setup<'_> {
@@ -138,6 +140,7 @@ impl Setup<'_> {
             self.frequency,
             self.spec.cycle_tolerance,
             self.spec.max_cycles,
+            self.stop,
         )
     }
 
@@ -242,16 +245,15 @@ pub fn compute(ctx: &Context<'_>, spec: &CrossingSpec) -> Result<CrossingResult,
         .frequency
         .unwrap_or(FrequencySpec::Named(NamedFrequency::Eigenfrequency));
     let frequency = resolve_frequency(ctx, &base, &f.grid, frequency_spec, amplitude)?;
+    let stop = || ctx.cancelled();
     let setup = Setup {
         spec,
         grid: &f.grid,
         amplitude,
         frequency,
+        stop: &stop,
     };
     let xs = spec.range_mm.values();
-    let n_sens = spec.sensitivity_frequencies.len() + spec.sensitivity_fields_v_per_um.len();
-    ctx.progress
-        .set_total(xs.len() as u64 + 1 + n_sens as u64 + spec.incompressible.len() as u64);
 
     let vacuum_rate = setup.vacuum_rate(ctx, &base)?;
     let needs_stiff = spec

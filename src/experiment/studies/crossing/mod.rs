@@ -20,6 +20,7 @@
 //! (in log space), not read off the grid.
 
 mod compute;
+mod estimate;
 mod figures;
 mod quantities;
 mod report;

@@ -75,7 +75,6 @@ pub fn compute(ctx: &Context<'_>, spec: &DemandsSpec) -> Result<DemandsResult, S
     let continuum_diameter = gas.mean_free_path / CONTINUUM_KNUDSEN_LIMIT;
     let kn_max_orifice = kn(d.max_orifice_diameter)?;
     let kn_10um = kn(10.0 * UM)?;
-    ctx.progress.set_total(1);
     let knudsen = spec
         .orifice_diameter_um
         .values()

@@ -10,6 +10,7 @@
 //! as the friction velocity falls from flight to wind-tunnel scale (a prototype's).
 
 mod compute;
+mod estimate;
 mod figures;
 mod quantities;
 mod report;

@@ -19,8 +19,11 @@
 //! share: the requirements of a file in SI units and the design problem.
 
 pub mod actuator;
+mod estimate;
 pub mod helmholtz;
 pub mod pareto;
+
+pub use estimate::estimate;
 
 use super::run as run_study;
 use crate::demands::{FlightConditions, TargetingAssumptions, demands};

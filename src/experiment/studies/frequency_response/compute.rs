@@ -141,7 +141,8 @@ pub struct Resonator {
     pub decay: f64,
 }
 
-fn resonator(device: &Device) -> Result<Resonator, ModelError> {
+/// The resonator's numbers at the device's orifice, and the decay rate it settles with.
+pub(super) fn resonator(device: &Device) -> Result<Resonator, ModelError> {
     let (air, r, l, v) = (
         &device.air,
         device.orifice.radius,
@@ -203,7 +204,8 @@ impl Runs<'_> {
     }
 
     fn run_at(&self, hz: f64, s: ResponseSettings) -> Result<ResponsePoint, StudyError> {
-        steady_response(&self.device, self.config_at(hz), self.amplitude, hz, s)
+        let stop = || self.ctx.cancelled();
+        steady_response(&self.device, self.config_at(hz), self.amplitude, hz, s, &stop)
             .map_err(|e| self.ctx.model_error(e))
     }
 }
@@ -244,10 +246,6 @@ pub fn compute(
         },
     };
     let freqs = spec.frequency_hz.values();
-    let golden_evals =
-        |width: f64| ((width / spec.peak_tolerance_hz).ln() / 0.48).ceil() as u64 + 2;
-    ctx.progress
-        .set_total(9 * freqs.len() as u64 + 2 * golden_evals(0.3 * f_n) + 6);
     let lumped = lumped(ctx, &device, &grid, &mode1, res.eq13_hz)?;
     let swept = runs.sweep(&freqs, lumped.upper)?;
     let linearity = runs.linearity(swept.main_peak.frequency)?;
@@ -421,6 +419,7 @@ impl Runs<'_> {
                 scale * self.amplitude,
                 hz,
                 self.settings,
+                &|| ctx.cancelled(),
             )
             .map_err(|e| ctx.model_error(e))?;
             let fd = linear_response(

@@ -20,6 +20,7 @@
 //! coupled frequencies in closed form.
 
 mod compute;
+mod estimate;
 mod figures;
 mod quantities;
 mod report;

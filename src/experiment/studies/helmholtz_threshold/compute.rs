@@ -170,12 +170,7 @@ pub fn compute(
         periods: spec.helmholtz_periods,
         steps_per_period: f.grid.steps_per_period,
     };
-    let mut epsilons = vec![spec.criterion];
-    for &e in &spec.sensitivity_criteria {
-        if !epsilons.contains(&e) {
-            epsilons.push(e);
-        }
-    }
+    let epsilons = criteria(spec);
     let plan = Plan::new(spec, head, &epsilons);
     let (coupled_sweep, rigid_sweep, thresholds) = plan.run(ctx, &runner, spec)?;
     let limits = plan.limits();
@@ -220,6 +215,17 @@ pub fn compute(
     })
 }
 
+/// The headline criterion first, then the file's other criteria (without repeats).
+pub(super) fn criteria(spec: &HelmholtzThresholdSpec) -> Vec<f64> {
+    let mut epsilons = vec![spec.criterion];
+    for &e in &spec.sensitivity_criteria {
+        if !epsilons.contains(&e) {
+            epsilons.push(e);
+        }
+    }
+    epsilons
+}
+
 /// The static mean deflection under the drive (m), Eq. 29's pressure jump from it (Pa),
 /// and the diaphragm's volume compliance against the gas's isothermal V/P_a: the
 /// diaphragm enlarges the resonator's effective volume.
@@ -242,15 +248,17 @@ fn released_jump(
 }
 
 /// The runs of the study: the sweeps (both environments) and the bisections.
-struct Plan {
+pub(super) struct Plan {
     head: Setting,
     rigid: Option<Setting>,
     coarse: Vec<f64>,
     zoom: Vec<f64>,
     /// Both lists, sorted, without repeats.
-    radii: Vec<f64>,
-    jobs: Vec<(f64, Setting)>,
-    tasks: Vec<(Setting, f64)>,
+    pub(super) radii: Vec<f64>,
+    /// The sweep's runs: (radius µm, setting).
+    pub(super) jobs: Vec<(f64, Setting)>,
+    /// The bisections: (setting, criterion).
+    pub(super) tasks: Vec<(Setting, f64)>,
 }
 
 /// The sweeps of the compliant and the rigid diaphragm, and every threshold.
@@ -261,7 +269,7 @@ type Swept = (
 );
 
 impl Plan {
-    fn new(spec: &HelmholtzThresholdSpec, head: Setting, epsilons: &[f64]) -> Plan {
+    pub(super) fn new(spec: &HelmholtzThresholdSpec, head: Setting, epsilons: &[f64]) -> Plan {
         let rigid = Setting {
             environment: Environment::RigidDiaphragm,
             ..head
@@ -318,6 +326,22 @@ impl Plan {
         (self.radii[0], self.radii[self.radii.len() - 1])
     }
 
+    /// Runs of one bisection from a sweep bracket (the widest spacing of the swept
+    /// radii) down to the tolerance, and the bracket's check: what the progress counts.
+    pub(super) fn per_bisection(&self, spec: &HelmholtzThresholdSpec) -> f64 {
+        let spacing = self
+            .radii
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(0.0, f64::max);
+        let halvings = (spacing / spec.bisection_tolerance_um).log2().ceil();
+        3.0 + if halvings.is_finite() {
+            halvings.max(0.0)
+        } else {
+            0.0
+        }
+    }
+
     /// Sweeps, then bisects every task from the first bracket of its environment's
     /// sweep (or the headline's).
     fn run(
@@ -327,18 +351,6 @@ impl Plan {
         spec: &HelmholtzThresholdSpec,
     ) -> Result<Swept, StudyError> {
         let (head, eps_head) = (self.head, spec.criterion);
-        let spacing = self
-            .radii
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .fold(0.0, f64::max);
-        let per_bisection = 3
-            + (spacing / spec.bisection_tolerance_um)
-                .log2()
-                .ceil()
-                .max(0.0) as u64;
-        ctx.progress
-            .set_total(self.jobs.len() as u64 + self.tasks.len() as u64 * (per_bisection + 1));
         let swept = par_map(ctx, &self.jobs, |&(r, s)| runner.run(r, s, None))?;
         let sweep_of = |s: Setting| -> Vec<(f64, PuffTracker)> {
             self.jobs
@@ -487,6 +499,9 @@ impl Runner<'_> {
         let steps = (s.periods * self.helmholtz_period / cfg.dt).round() as u64;
         let after_puff = 5.0 * self.plate_period + 0.5 * self.helmholtz_period;
         for _ in 0..steps {
+            if actuator.poll_due() {
+                self.ctx.check_cancelled()?;
+            }
             let x = actuator.step(&drive).map_err(me)?;
             puff.push(x.time, x.jet_velocity);
             if x.time > after_puff && stop_at.is_some_and(|e| puff.oscillates(e)) {

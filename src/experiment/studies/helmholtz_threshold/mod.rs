@@ -22,6 +22,7 @@
 //! to the time step is reported.
 
 mod compute;
+mod estimate;
 mod figures;
 mod quantities;
 mod report;

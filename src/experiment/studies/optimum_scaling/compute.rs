@@ -133,7 +133,6 @@ pub fn compute(
     let jobs: Vec<(usize, f64)> = (0..variants.len())
         .flat_map(|v| gs.iter().map(move |g| (v, *g)))
         .collect();
-    ctx.progress.set_total(jobs.len() as u64);
     let found = par_map(ctx, &jobs, |&(v, g)| optimise(ctx, spec, g, variants[v]))?;
     let optima: Vec<Vec<Optimum>> = (0..variants.len())
         .map(|v| {
@@ -319,7 +318,8 @@ fn objective(
     let tau = theory::puff_time_constant(&air, r, device.orifice.length, device.cavity_volume())?
         .unwrap_or(helmholtz_period);
     let max_time = settle + spec.puff_time_constants * tau.max(helmholtz_period);
-    Ok(puff_peak(&device, config, s.amplitude, settle, max_time)?.jet_max)
+    let stop = || ctx.cancelled();
+    Ok(puff_peak(&device, config, s.amplitude, settle, max_time, &stop)?.jet_max)
 }
 
 fn optimise(

@@ -11,6 +11,7 @@
 //! how fast the diaphragm deflects relative to the orifice's time scales changes with g.
 
 mod compute;
+mod estimate;
 mod figures;
 mod quantities;
 mod report;

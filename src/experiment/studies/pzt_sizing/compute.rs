@@ -139,11 +139,6 @@ pub fn compute(ctx: &Context<'_>, spec: &PztSizingSpec) -> Result<PztSizingResul
         r_tol: spec.radius_tolerance_mm * MM,
     };
     let s = &searcher;
-    let nt = s.thicknesses.len() as u64;
-    let nr = s.radii.len() as u64;
-    let sensitivities =
-        (spec.sensitivity_nodes.len() + spec.sensitivity_poisson_ratios.len()) as u64;
-    ctx.progress.set_total(3 * nt + 2 * nr + 12 + sensitivities);
     let sweeps = Sweeps::run(ctx, s, actual)?;
     let variants = sweeps.variants(ctx, s, actual)?;
     ctx.check_cancelled()?;

@@ -28,6 +28,7 @@
 //!   that slope and their best t_p coincide (the report gives the discrete difference).
 
 mod compute;
+mod estimate;
 mod figures;
 mod quantities;
 mod report;

@@ -71,21 +71,17 @@ pub fn compute(ctx: &Context<'_>, spec: &ResonanceSpec) -> Result<ResonanceResul
     let settings =
         ResponseSettings::for_decay_rate((zeta * 2.0 * PI * f_n).max(1e-3 * f_n), spec.periods);
     let freqs = spec.sweep_hz.values();
-    // Sweep points + two golden-section refinements (~2·log_φ(range/tol)) + ring-down.
-    let refine_evals = 2
-        * ((spec.sweep_hz.to - spec.sweep_hz.from) / spec.peak_tolerance_hz)
-            .log(1.618)
-            .ceil() as u64;
-    ctx.progress
-        .set_total(freqs.len() as u64 + refine_evals + 1);
+    // Progress: sweep points + refinements + ring-down (`estimate.rs` sets the total).
     let response = par_map(ctx, &freqs, |&hz| {
-        steady_response(&device, cfg, amplitude, hz, settings).map_err(|e| ctx.model_error(e))
+        steady_response(&device, cfg, amplitude, hz, settings, &|| ctx.cancelled())
+            .map_err(|e| ctx.model_error(e))
     })?;
     let rates: Vec<f64> = response.iter().map(|p| p.volume_rate).collect();
     let deflections: Vec<f64> = response.iter().map(|p| p.centre_deflection).collect();
     let eval = |hz: f64, pick: fn(&ResponsePoint) -> f64| {
         ctx.progress.advance(1);
-        steady_response(&device, cfg, amplitude, hz, settings).map(|p| pick(&p))
+        steady_response(&device, cfg, amplitude, hz, settings, &|| ctx.cancelled())
+            .map(|p| pick(&p))
     };
     let velocity_peak = refine_max(ctx, &freqs, &rates, spec.peak_tolerance_hz, |hz| {
         eval(hz, |p| p.volume_rate)
@@ -93,7 +89,8 @@ pub fn compute(ctx: &Context<'_>, spec: &ResonanceSpec) -> Result<ResonanceResul
     let deflection_peak = refine_max(ctx, &freqs, &deflections, spec.peak_tolerance_hz, |hz| {
         eval(hz, |p| p.centre_deflection)
     })?;
-    let ring_down_hz = ring_down_frequency(&device, cfg, 4).map_err(|e| ctx.model_error(e))?;
+    let ring_down_hz = ring_down_frequency(&device, cfg, 4, &|| ctx.cancelled())
+        .map_err(|e| ctx.model_error(e))?;
     ctx.progress.advance(1);
     Ok(ResonanceResult {
         amplitude,

@@ -9,6 +9,7 @@
 //! frequency, the last two lowered by the heavy damping (ζ ≈ 0.25).
 
 mod compute;
+mod estimate;
 mod figures;
 mod quantities;
 mod report;

@@ -7,6 +7,7 @@ use crate::closed_form::helmholtz::{oscillating_root, threshold_radius};
 use crate::complex::Complex;
 use crate::experiment::load::{drive_amplitude, waveform};
 use crate::experiment::spec::StepResponseSpec;
+use super::stream::{RISE_CAP, StepRecord};
 use crate::experiment::studies::common::puff::PuffTracker;
 use crate::experiment::studies::common::{config, modes, par_map};
 use crate::experiment::{Context, StudyError};
@@ -16,7 +17,6 @@ use crate::model::device::Device;
 use crate::model::drive::Waveform;
 use crate::theory::{self, DampedOscillation};
 use serde::Serialize;
-use std::f64::consts::PI;
 
 /// Every number the Fig. 5 study found (SI units).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -104,7 +104,6 @@ struct Runs<'a> {
     drive: Waveform,
     cfg: SimulationConfig,
     duration: f64,
-    steps: usize,
     stride: usize,
 }
 
@@ -150,11 +149,9 @@ pub fn compute(
         base: base.clone(),
         cfg,
         duration,
-        steps,
         stride,
     };
 
-    ctx.progress.set_total(radii.len() as u64);
     let results = par_map(ctx, &radii, |&radius| runs.run(radius))?;
     let largest = radii.iter().cloned().fold(0.0, f64::max);
     let largest_radius = (largest, helmholtz_period(largest)?);
@@ -183,88 +180,53 @@ pub fn compute(
 }
 
 impl Runs<'_> {
-    /// One run at `radius` (m), measured.
+    /// One run at `radius` (m), measured on the full-rate stream ([`StepRecord`]).
     fn run(&self, radius: f64) -> Result<RadiusRun, StudyError> {
         let me = |e| self.ctx.model_error(e);
         let mut device = self.base.clone();
         device.orifice.radius = radius;
         let mut actuator = Actuator::new(device.clone(), self.cfg).map_err(me)?;
-        let mut history = Vec::with_capacity(self.steps + 1);
-        history.push((0.0, actuator.sample().jet_velocity));
+        let mut record = StepRecord::new(radius, self.stride, self.spec.puff_level, LOBE_FLOOR);
+        record.push(0.0, actuator.sample().jet_velocity);
         actuator
-            .run(
+            .run_cancellable(
                 &self.drive,
                 self.duration,
-                &mut |s: &Sample, _: &Actuator| history.push((s.time, s.jet_velocity)),
+                &mut |s: &Sample, _: &Actuator| record.push(s.time, s.jet_velocity),
+                &|| self.ctx.cancelled(),
             )
             .map_err(me)?;
-        let mut puff = PuffTracker::new();
-        for &(t, u) in &history {
-            puff.push(t, u);
-        }
-        let i_peak = history
-            .iter()
-            .position(|&(t, _)| t == puff.peak_time)
-            .unwrap_or(0);
-        let (outflow_volume, inflow_volume) = volumes(&history, i_peak, radius);
+        let puff = record.puff;
         let air = device.air;
         let (l, volume) = (device.orifice.length, device.cavity_volume());
         let oscillates = puff.oscillates(self.spec.criterion);
-        let oscillation = match measure_oscillation(&history, i_peak, puff.peak, LOBE_FLOOR) {
+        let oscillation = match record.oscillation() {
             Some(m) if oscillates => {
                 Some(compare_oscillation(&air, radius, l, volume, m).map_err(me)?)
             }
             _ => None,
         };
+        let mut device_warnings: Vec<String> =
+            device.warnings().into_iter().map(|w| w.message).collect();
+        if record.rise_truncated() {
+            device_warnings.push(format!(
+                "the puff rose through more than {RISE_CAP} time steps: its duration is not measured (raise grid.dt_us)"
+            ));
+        }
         Ok(RadiusRun {
             radius,
-            points: history
-                .iter()
-                .step_by(self.stride)
-                .map(|&(t, u)| [t * 1e6, u])
-                .collect(),
+            puff_duration: record.puff_duration(),
+            outflow_volume: record.outflow,
+            inflow_volume: record.inflow,
+            points: record.points,
             puff,
-            puff_duration: puff_duration(&history, i_peak, self.spec.puff_level * puff.peak),
-            outflow_volume,
-            inflow_volume,
             damping_ratio: theory::damping_ratio(&air, radius, l, volume).map_err(me)?,
             oscillates,
             oscillation,
             evaluations_per_step: actuator.evaluations_per_step(),
-            device_warnings: device.warnings().into_iter().map(|w| w.message).collect(),
+            device_warnings,
         })
     }
-}
-
-/// How long Ū stays at or above `level` around the peak at `i_peak` (None when it
-/// does not rise through it before the peak and fall through it after).
-fn puff_duration(history: &[(f64, f64)], i_peak: usize, level: f64) -> Option<f64> {
-    let rise = history[..=i_peak]
-        .windows(2)
-        .rev()
-        .find(|w| w[0].1 < level && w[1].1 >= level)
-        .map(|w| crossing(w[0].0, w[0].1, w[1].0, w[1].1, level));
-    let fall = history[i_peak..]
-        .windows(2)
-        .find(|w| w[0].1 >= level && w[1].1 < level)
-        .map(|w| crossing(w[0].0, w[0].1, w[1].0, w[1].1, level));
-    rise.zip(fall).map(|(a, b)| b - a)
-}
-
-/// Volumes pushed out (all the time) and drawn back in (after the peak) through an
-/// orifice of `radius`, by the trapezoidal rule, m³.
-fn volumes(history: &[(f64, f64)], i_peak: usize, radius: f64) -> (f64, f64) {
-    let area = PI * radius * radius;
-    let (mut outflow, mut inflow) = (0.0, 0.0);
-    for (i, w) in history.windows(2).enumerate() {
-        let flux = 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0) * area;
-        if flux >= 0.0 {
-            outflow += flux;
-        } else if i >= i_peak {
-            inflow -= flux;
-        }
-    }
-    (outflow, inflow)
 }
 
 /// A measured oscillation (α, λ, lobes) with Eq. 21 and the exact resonator seeded
@@ -299,85 +261,7 @@ fn compare_oscillation(
     })
 }
 
-/// Time where the segment (t0, u0)–(t1, u1) crosses `level`.
-fn crossing(t0: f64, u0: f64, t1: f64, u1: f64, level: f64) -> f64 {
-    t0 + (t1 - t0) * (level - u0) / (u1 - u0)
-}
-
-/// Frequency and decay rate of the oscillation after the peak: zero crossings give the
-/// half periods, the extremes of the lobes between them the decay (log-linear fit).
-/// Lobes below `floor`·Ū_max are left out (round-off). None with fewer than two lobes.
-fn measure_oscillation(
-    history: &[(f64, f64)],
-    from: usize,
-    peak: f64,
-    floor: f64,
-) -> Option<(f64, f64, usize)> {
-    let mut crossings = vec![];
-    let mut lobes: Vec<(f64, f64)> = vec![];
-    let mut extreme = (f64::NAN, 0.0f64);
-    for w in history[from..].windows(2) {
-        let ((t0, u0), (t1, u1)) = (w[0], w[1]);
-        if u1.abs() > extreme.1.abs() {
-            extreme = (t1, u1);
-        }
-        if (u0 > 0.0) != (u1 > 0.0) {
-            if !crossings.is_empty() {
-                lobes.push(extreme);
-            }
-            crossings.push(crossing(t0, u0, t1, u1, 0.0));
-            extreme = (f64::NAN, 0.0);
-        }
-    }
-    let significant = lobes
-        .iter()
-        .take_while(|(_, u)| u.abs() > floor * peak)
-        .count();
-    if significant < 2 {
-        return None;
-    }
-    let half_periods: Vec<f64> = crossings[..=significant]
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .collect();
-    let alpha = PI / (half_periods.iter().sum::<f64>() / half_periods.len() as f64);
-    // Least-squares slope of ln|lobe| against its time.
-    let pts: Vec<(f64, f64)> = lobes[..significant]
-        .iter()
-        .map(|(t, u)| (*t, u.abs().ln()))
-        .collect();
-    let n = pts.len() as f64;
-    let (mt, my) = pts
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (t, y)| (a + t / n, b + y / n));
-    let (sty, stt) = pts.iter().fold((0.0, 0.0), |(a, b), (t, y)| {
-        (a + (t - mt) * (y - my), b + (t - mt) * (t - mt))
-    });
-    Some((alpha, -sty / stt, significant))
-}
-
 /// Lobes smaller than this fraction of Ū_max are not used to measure the oscillation:
 /// the history there is at the level of the pressure iteration's tolerance.
 const LOBE_FLOOR: f64 = 1e-6;
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::experiment::studies::common::text::id_number;
-
-    #[test]
-    fn oscillation_is_measured_from_the_lobes() {
-        let (alpha, lambda) = (2.0, 0.3);
-        let h: Vec<(f64, f64)> = (0..20_000)
-            .map(|i| {
-                let t = i as f64 * 1e-3;
-                (t, (-lambda * t).exp() * (alpha * t).cos())
-            })
-            .collect();
-        let (a, l, lobes) = measure_oscillation(&h, 0, 1.0, 1e-6).unwrap();
-        assert!(lobes > 5);
-        assert!((a / alpha - 1.0).abs() < 1e-3, "{a}");
-        assert!((l / lambda - 1.0).abs() < 1e-2, "{l}");
-        assert_eq!(id_number(3.8), "3_8");
-    }
-}

@@ -24,9 +24,11 @@
 //! the Fig. 6 study.
 
 mod compute;
+mod estimate;
 mod figures;
 mod quantities;
 mod report;
+mod stream;
 
 pub use compute::{Oscillation, RadiusRun, StepResponseResult};
 

@@ -5,6 +5,7 @@
 //! against Eq. 27; their ratio and the paper's 1.5 of Eq. 33.
 
 mod compute;
+mod estimate;
 mod figures;
 mod quantities;
 mod report;

@@ -3,6 +3,7 @@
 //! requirement changed.
 
 mod compute;
+mod estimate;
 mod figures;
 mod quantities;
 mod report;

@@ -1,0 +1,99 @@
+//! The work of the `actuator` design study: the conic solves (one, or up to
+//! `max_refinements` with the slow-root puff time), the brute force's grid
+//! (`points_per_axis`⁵ designs per level, the feasible ones held in memory), and the
+//! coupled simulation of the optimum, whose time step and duration are those of
+//! `design::verify::simulate` at the optimum — found by solving the problem here (a
+//! few milliseconds; no simulation runs), every sample of it held in memory.
+
+use super::super::estimate::{design_solves, solved};
+use crate::design::PuffTimeModel;
+use crate::experiment::estimate::{
+    DESIGN_EVALUATION_S, Estimate, MAX_DURATION_IN_TIME_SCALES, SAMPLE_BYTES, number,
+    step_seconds,
+};
+use crate::experiment::spec::{DesignSpec, ExperimentFile};
+use crate::model::actuator::Environment;
+use crate::model::device::Device;
+use crate::theory;
+use std::f64::consts::PI;
+
+/// Bytes of one feasible grid point of the brute force (velocity and five ln x).
+const GRID_POINT_BYTES: f64 = 48.0;
+
+/// The `actuator` estimate.
+pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &DesignSpec) -> Estimate {
+    let mut e = Estimate::default();
+    let solves = match spec.puff_time {
+        PuffTimeModel::QuasiSteady => 1.0,
+        PuffTimeModel::SlowRoot => spec.max_refinements as f64,
+    };
+    design_solves(&mut e, solves);
+    if let Some(bf) = &spec.brute_force {
+        e.driver("design.brute_force.points_per_axis");
+        e.driver("design.brute_force.levels");
+        let grid = (bf.points_per_axis as f64).powi(5);
+        e.work(
+            "brute-force design evaluations",
+            grid * bf.levels as f64,
+            DESIGN_EVALUATION_S,
+        );
+        e.record("feasible grid points at most", grid, GRID_POINT_BYTES);
+    }
+    if let Some(v) = &spec.verification {
+        let field = "design.verification.duration_response_times";
+        if v.duration_response_times > MAX_DURATION_IN_TIME_SCALES {
+            e.problem(
+                field,
+                format!(
+                    "is {}; at most {} response times (the rest is the settled state)",
+                    number(v.duration_response_times),
+                    number(MAX_DURATION_IN_TIME_SCALES)
+                ),
+            );
+        }
+        e.driver(field);
+        e.driver("design.verification.steps_per_time_scale");
+        verification(&mut e, file, v.duration_response_times, v.steps_per_time_scale);
+    }
+    e.set_progress(3.0);
+    e
+}
+
+/// The simulation of the optimum: its steps (as `verify::simulate`: Δt the shortest of
+/// the plate period, the orifice oscillator's period, τ_d and the puff time over the
+/// steps per time scale; the duration a multiple of the response time, at least 1.1 ×
+/// the bound) and its samples, all of which it keeps.
+fn verification(e: &mut Estimate, file: &ExperimentFile, duration: f64, steps: Option<usize>) {
+    let Some((problem, solution)) = solved(file) else {
+        return;
+    };
+    let Ok(device) = problem.device(&solution.design) else {
+        return;
+    };
+    let perf = &solution.performance;
+    let Ok(omega_n) = theory::orifice_oscillator_natural_frequency(
+        &device.air,
+        device.orifice.radius,
+        device.orifice.length,
+        device.cavity_volume(),
+    ) else {
+        return;
+    };
+    let shortest = [
+        1.0 / perf.mode1_frequency_hz,
+        2.0 * PI / omega_n,
+        perf.diaphragm_response_time,
+        perf.puff_time_slow_root,
+    ]
+    .into_iter()
+    .fold(f64::INFINITY, f64::min);
+    let per_scale = steps.unwrap_or(file.grid.steps_per_period).max(1) as f64;
+    let dt = shortest / per_scale;
+    let bound = problem.requirements.max_response_time.unwrap_or(0.0);
+    let t_end = (duration * perf.response_time).max(1.1 * bound);
+    let steps = (t_end / dt).round().max(0.0);
+    let r = &problem.requirements;
+    let step_s = step_seconds(Environment::Coupled, r.diaphragm_nodes, file.grid.orifice_nodes);
+    e.runs("coupled run of the optimum", 1.0, steps, step_s);
+    e.record("samples of the optimum's run", steps, SAMPLE_BYTES);
+}
