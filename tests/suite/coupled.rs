@@ -229,20 +229,20 @@ fn crook_fundamental_frequency_matches_the_measured_1366_hz() {
     let settings = ResponseSettings::for_decay_rate(zeta * 2.0 * std::f64::consts::PI * f_n, 6);
     let v = device.reference_voltage();
     let (f_velocity, _) = golden_max(
-        |f| steady_response(&device, config, v, f, settings).map(|p| p.volume_rate),
+        |f| steady_response(&device, config, v, f, settings, &|| false).map(|p| p.volume_rate),
         0.9 * f_n,
         1.1 * f_n,
         0.05,
     )
     .unwrap();
     let (f_deflection, _) = golden_max(
-        |f| steady_response(&device, config, v, f, settings).map(|p| p.centre_deflection),
+        |f| steady_response(&device, config, v, f, settings, &|| false).map(|p| p.centre_deflection),
         0.8 * f_n,
         1.1 * f_n,
         0.05,
     )
     .unwrap();
-    let f_ring = ring_down_frequency(&device, config, 4).unwrap();
+    let f_ring = ring_down_frequency(&device, config, 4, &|| false).unwrap();
     println!(
         "f_n {f_n:.2} Hz, ζ {zeta:.4}; velocity peak {f_velocity:.2}, deflection peak {f_deflection:.2}, ring-down {f_ring:.2}"
     );

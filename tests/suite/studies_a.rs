@@ -266,14 +266,14 @@ fn linearised_models_agree_with_the_time_domain_and_their_limits() {
     cfg.diaphragm_nodes = nodes;
     // The plate in vacuum: Crank-Nicolson vs the frequency-domain solve.
     cfg.environment = Environment::Vacuum;
-    let td = steady_response(&device, cfg, v, f_hz, settle).unwrap();
+    let td = steady_response(&device, cfg, v, f_hz, settle, &|| false).unwrap();
     let fd = linear_response(&device, nodes, v, f_hz, Coupling::OneWay).unwrap();
     let area = PI * device.orifice.radius.powi(2);
     let rel = (td.volume_rate / area / fd.diaphragm_velocity - 1.0).abs();
     assert!(rel < 1e-3, "vacuum plate: {rel:e}");
     // Coupled: the full nonlinear model vs its linearisation, within a few percent.
     cfg.environment = Environment::Coupled;
-    let td = steady_response(&device, cfg, v, f_hz, settle).unwrap();
+    let td = steady_response(&device, cfg, v, f_hz, settle, &|| false).unwrap();
     let fd = linear_response(&device, nodes, v, f_hz, Coupling::Coupled).unwrap();
     let rel = (td.jet_velocity / fd.jet_velocity - 1.0).abs();
     println!(
