@@ -441,7 +441,7 @@ impl Actuator {
     /// steps whether to go on: when it says true the run ends with
     /// [`ModelError::Cancelled`] (the state is that of a finished step, so the run may
     /// be resumed). A poll is one indirect call per few thousand steps: nothing
-    /// measurable (`benches/cancellation.rs`).
+    /// measurable (`benches/coupled_step.rs`, group `cancellable_run`).
     pub fn run_cancellable(
         &mut self,
         drive: &Waveform,
@@ -453,15 +453,22 @@ impl Actuator {
         let steps = ((t_end - self.sample.time) / self.config.dt)
             .round()
             .max(0.0) as u64;
+        // Batches of `poll` steps: the stop request is read once per batch, and the
+        // inner loop is the bare loop of `step` calls.
         let poll = self.poll_interval();
-        for k in 0..steps {
-            if k % poll == 0 && stop() {
+        let mut done = 0;
+        while done < steps {
+            if stop() {
                 return Err(ModelError::Cancelled {
                     time: self.sample.time,
                 });
             }
-            self.step(drive)?;
-            observer.observe(&self.sample, self);
+            let batch = poll.min(steps - done);
+            for _ in 0..batch {
+                self.step(drive)?;
+                observer.observe(&self.sample, self);
+            }
+            done += batch;
         }
         Ok(())
     }
