@@ -63,7 +63,7 @@ pub struct SimulationCheck {
 
 /// The shortest of the plate's period, the orifice oscillator's period, the diaphragm's
 /// response time and the puff time: what the time step must resolve.
-fn shortest_time_scale(device: &Device, perf: &Performance) -> Result<f64> {
+pub fn shortest_time_scale(device: &Device, perf: &Performance) -> Result<f64> {
     let omega_n = crate::theory::orifice_oscillator_natural_frequency(
         &device.air,
         device.orifice.radius,
@@ -86,6 +86,18 @@ pub fn simulate(
     solution: &DesignSolution,
     settings: &SimulationSettings,
 ) -> Result<SimulationCheck> {
+    simulate_cancellable(problem, solution, settings, &|| false)
+}
+
+/// [`simulate`], polling `stop` inside the run ([`Actuator::run_cancellable`]). The
+/// puff is measured as the samples come ([`PuffWatch`]): memory does not grow with the
+/// number of steps.
+pub fn simulate_cancellable(
+    problem: &DesignProblem,
+    solution: &DesignSolution,
+    settings: &SimulationSettings,
+    stop: &dyn Fn() -> bool,
+) -> Result<SimulationCheck> {
     let r = &problem.requirements;
     let device = problem.device(&solution.design)?;
     let perf = &solution.performance;
@@ -105,37 +117,34 @@ pub fn simulate(
     // Long enough to show the whole puff and the bound it must meet.
     let t_end = (settings.duration_response_times * perf.response_time)
         .max(1.1 * r.max_response_time.unwrap_or(0.0));
-    let mut samples: Vec<[f64; 2]> = vec![];
+    // The steps `run` takes from t = 0, so that the trace's stride is known up front.
+    let steps = (t_end / dt).round().max(0.0) as u64;
+    let stride = steps.div_ceil(settings.trace_points.max(2) as u64).max(1);
+    let mut watch = PuffWatch::new(stride);
     let mut max_w: f64 = 0.0;
     let mut max_p: f64 = 0.0;
-    actuator.run(
+    actuator.run_cancellable(
         &drive,
         t_end,
         &mut |s: &crate::model::actuator::Sample, _: &Actuator| {
-            samples.push([s.time, s.jet_velocity]);
+            watch.push(s.time, s.jet_velocity);
             max_w = max_w.max(s.mean_deflection);
             max_p = max_p.max(s.cavity_pressure - air.ambient_pressure);
         },
+        stop,
     )?;
-    let (i_peak, peak) = samples
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (i, p[1]))
-        .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
-    let peak_time = samples.get(i_peak).map_or(0.0, |p| p[0]);
-    let after = &samples[i_peak.min(samples.len())..];
-    let min_after = after.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
-    let threshold = peak / std::f64::consts::E;
-    let duration = after.windows(2).find(|w| w[1][1] <= threshold).map(|w| {
-        // Linear interpolation between the two samples around the crossing.
-        let (a, b) = (w[0], w[1]);
-        a[0] + (b[0] - a[0]) * (a[1] - threshold) / (a[1] - b[1])
-    });
-    let stride = samples.len().div_ceil(settings.trace_points.max(2)).max(1);
-    let trace = samples.iter().step_by(stride).copied().collect();
+    let PuffWatch {
+        count,
+        peak,
+        peak_time,
+        min_after,
+        duration,
+        trace,
+        ..
+    } = watch;
     Ok(SimulationCheck {
         dt,
-        steps: samples.len() as u64,
+        steps: count,
         voltage,
         damping,
         peak_velocity: peak,
@@ -148,4 +157,119 @@ pub fn simulate(
         max_pressure_jump: max_p,
         trace,
     })
+}
+
+/// The puff of a run, measured sample by sample as a stored history would give it (the
+/// same operations in the same order): the first largest Ū and its time, the smallest
+/// Ū from the peak on, the first fall to Ū_peak/e after it (linearly interpolated), and
+/// every `stride`-th sample for the trace. A higher peak restarts what follows it.
+#[derive(Debug, Clone)]
+struct PuffWatch {
+    stride: u64,
+    count: u64,
+    peak: f64,
+    peak_time: f64,
+    min_after: f64,
+    duration: Option<f64>,
+    previous: Option<(f64, f64)>,
+    trace: Vec<[f64; 2]>,
+}
+
+impl PuffWatch {
+    fn new(stride: u64) -> PuffWatch {
+        PuffWatch {
+            stride,
+            count: 0,
+            peak: f64::NEG_INFINITY,
+            peak_time: 0.0,
+            min_after: f64::INFINITY,
+            duration: None,
+            previous: None,
+            trace: vec![],
+        }
+    }
+
+    fn push(&mut self, t: f64, u: f64) {
+        if self.count.is_multiple_of(self.stride) {
+            self.trace.push([t, u]);
+        }
+        if u > self.peak {
+            self.peak = u;
+            self.peak_time = t;
+            self.min_after = u;
+            self.duration = None;
+        } else {
+            self.min_after = self.min_after.min(u);
+            let threshold = self.peak / std::f64::consts::E;
+            if let Some((t0, u0)) = self.previous
+                && self.duration.is_none()
+                && u <= threshold
+            {
+                // Linear interpolation between the two samples around the crossing.
+                self.duration = Some(t0 + (t - t0) * (u0 - threshold) / (u0 - u));
+            }
+        }
+        self.previous = Some((t, u));
+        self.count += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The stored-history measurement [`PuffWatch`] replaces (the oracle).
+    fn stored(samples: &[[f64; 2]], trace_points: usize) -> (f64, f64, f64, Option<f64>, Vec<[f64; 2]>) {
+        let (i_peak, peak) = samples
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (i, p[1]))
+            .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+        let peak_time = samples.get(i_peak).map_or(0.0, |p| p[0]);
+        let after = &samples[i_peak.min(samples.len())..];
+        let min_after = after.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+        let threshold = peak / std::f64::consts::E;
+        let duration = after.windows(2).find(|w| w[1][1] <= threshold).map(|w| {
+            let (a, b) = (w[0], w[1]);
+            a[0] + (b[0] - a[0]) * (a[1] - threshold) / (a[1] - b[1])
+        });
+        let stride = samples.len().div_ceil(trace_points.max(2)).max(1);
+        let trace = samples.iter().step_by(stride).copied().collect();
+        (peak, peak_time, min_after, duration, trace)
+    }
+
+    #[test]
+    fn the_streamed_puff_equals_the_stored_one() {
+        let shapes: [fn(f64) -> f64; 4] = [
+            |t| t * (-t).exp() - 0.02 * (3.0 * t).sin() * (-0.3 * t).exp(),
+            |t| (t * 2.0).sin() * (1.0 + 0.1 * t),
+            |t| -t,
+            |t| if t < 1.0 { f64::NAN } else { (-(t - 3.0).powi(2)).exp() },
+        ];
+        for shape in shapes {
+            for (n, points) in [(5000usize, 800usize), (799, 800), (1, 2), (0, 800)] {
+                let samples: Vec<[f64; 2]> = (1..=n)
+                    .map(|i| {
+                        let t = i as f64 * 0.004;
+                        [t, shape(t)]
+                    })
+                    .collect();
+                let stride = (n as u64).div_ceil(points.max(2) as u64).max(1);
+                let mut watch = PuffWatch::new(stride);
+                for p in &samples {
+                    watch.push(p[0], p[1]);
+                }
+                let (peak, peak_time, min_after, duration, trace) = stored(&samples, points);
+                assert_eq!(watch.count, n as u64);
+                assert_eq!(watch.peak.to_bits(), peak.to_bits());
+                assert_eq!(watch.peak_time.to_bits(), peak_time.to_bits());
+                assert_eq!(watch.min_after.to_bits(), min_after.to_bits());
+                assert_eq!(watch.duration.map(f64::to_bits), duration.map(f64::to_bits));
+                let bits = |t: &[[f64; 2]]| -> Vec<[u64; 2]> {
+                    t.iter().map(|p| p.map(f64::to_bits)).collect()
+                };
+                assert_eq!(bits(&watch.trace), bits(&trace));
+            }
+        }
+    }
 }

@@ -5,11 +5,14 @@
 use crate::design::DesignSolution;
 use crate::design::brute::{BruteForceResult, BruteForceSettings, brute_force};
 use crate::design::problem::Requirements;
-use crate::design::verify::{SimulationCheck, SimulationSettings, simulate};
+use crate::design::verify::{SimulationCheck, SimulationSettings, simulate_cancellable};
 use crate::experiment::spec::DesignSpec;
 use crate::experiment::studies::design::{design_error, problem, solve};
 use crate::experiment::{Context, StudyError};
 use serde::Serialize;
+
+/// Most samples kept of the optimum's simulated puff (the figure's trace).
+pub const TRACE_POINTS: usize = 800;
 
 /// Every number the actuator design study found.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -67,9 +70,10 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
                 duration_response_times: v.duration_response_times,
                 steps_per_time_scale: v.steps_per_time_scale.unwrap_or(f.grid.steps_per_period),
                 orifice_nodes: f.grid.orifice_nodes,
-                trace_points: 800,
+                trace_points: TRACE_POINTS,
             };
-            Some(simulate(&p, &sol, &settings).map_err(|e| ctx.model_error(e))?)
+            let stop = || ctx.cancelled();
+            Some(simulate_cancellable(&p, &sol, &settings, &stop).map_err(|e| ctx.model_error(e))?)
         }
         None => None,
     };

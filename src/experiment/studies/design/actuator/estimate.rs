@@ -3,10 +3,12 @@
 //! (`points_per_axis`⁵ designs per level, the feasible ones held in memory), and the
 //! coupled simulation of the optimum, whose time step and duration are those of
 //! `design::verify::simulate` at the optimum — found by solving the problem here (a
-//! few milliseconds; no simulation runs), every sample of it held in memory.
+//! few milliseconds; no simulation runs), its trace held in memory.
 
 use super::super::estimate::{design_solves, solved};
+use super::compute::TRACE_POINTS;
 use crate::design::PuffTimeModel;
+use crate::design::verify::shortest_time_scale;
 use crate::experiment::estimate::{
     DESIGN_EVALUATION_S, Estimate, MAX_DURATION_IN_TIME_SCALES, SAMPLE_BYTES, number,
     step_seconds,
@@ -14,8 +16,6 @@ use crate::experiment::estimate::{
 use crate::experiment::spec::{DesignSpec, ExperimentFile};
 use crate::model::actuator::Environment;
 use crate::model::device::Device;
-use crate::theory;
-use std::f64::consts::PI;
 
 /// Bytes of one feasible grid point of the brute force (velocity and five ln x).
 const GRID_POINT_BYTES: f64 = 48.0;
@@ -62,7 +62,8 @@ pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &DesignSpec) -> E
 /// The simulation of the optimum: its steps (as `verify::simulate`: Δt the shortest of
 /// the plate period, the orifice oscillator's period, τ_d and the puff time over the
 /// steps per time scale; the duration a multiple of the response time, at least 1.1 ×
-/// the bound) and its samples, all of which it keeps.
+/// the bound) and its trace (at most [`TRACE_POINTS`] samples: the puff is measured as
+/// the samples come).
 fn verification(e: &mut Estimate, file: &ExperimentFile, duration: f64, steps: Option<usize>) {
     let Some((problem, solution)) = solved(file) else {
         return;
@@ -71,22 +72,9 @@ fn verification(e: &mut Estimate, file: &ExperimentFile, duration: f64, steps: O
         return;
     };
     let perf = &solution.performance;
-    let Ok(omega_n) = theory::orifice_oscillator_natural_frequency(
-        &device.air,
-        device.orifice.radius,
-        device.orifice.length,
-        device.cavity_volume(),
-    ) else {
+    let Ok(shortest) = shortest_time_scale(&device, perf) else {
         return;
     };
-    let shortest = [
-        1.0 / perf.mode1_frequency_hz,
-        2.0 * PI / omega_n,
-        perf.diaphragm_response_time,
-        perf.puff_time_slow_root,
-    ]
-    .into_iter()
-    .fold(f64::INFINITY, f64::min);
     let per_scale = steps.unwrap_or(file.grid.steps_per_period).max(1) as f64;
     let dt = shortest / per_scale;
     let bound = problem.requirements.max_response_time.unwrap_or(0.0);
@@ -95,5 +83,9 @@ fn verification(e: &mut Estimate, file: &ExperimentFile, duration: f64, steps: O
     let r = &problem.requirements;
     let step_s = step_seconds(Environment::Coupled, r.diaphragm_nodes, file.grid.orifice_nodes);
     e.runs("coupled run of the optimum", 1.0, steps, step_s);
-    e.record("samples of the optimum's run", steps, SAMPLE_BYTES);
+    e.record(
+        "trace samples of the optimum's run",
+        steps.min(TRACE_POINTS as f64),
+        SAMPLE_BYTES,
+    );
 }
