@@ -29,15 +29,22 @@
 //!   after 10⁴ of them nothing but the settled state is left to see.
 //!
 //! The limits ([`Limits::DEFAULT`]): 10⁹ time steps, 1 GiB of recordings, and 10
-//! minutes of projected computing, from the cost constants below. A file lifts them
-//! with `allow_long_run = true`, or sets its own step limit with `max_steps` (which
-//! also lifts the time limit: the steps named are the run accepted); `reproduce
-//! --allow-long` lifts them for every file.
+//! minutes of projected computing, from the cost constants below. A file lifts the
+//! step and time limits with `allow_long_run = true`, or sets its own step limit with
+//! `max_steps` (which also lifts the time limit: the steps named are the run accepted);
+//! `reproduce --allow-long` lifts them for every file. No override lifts the memory
+//! limit: past it the process could only abort.
 //!
-//! Cost constants: the release timings of `benches/work_costs.rs` (criterion medians,
-//! this 2-core machine, nothing else running) times [`DEV_MARGIN`], the factor the
-//! dev profile (debug assertions and overflow checks, `cargo run`'s default) and a
-//! machine shared with a build cost on top (measured: see the constant).
+//! Cost constants. A time step: the release criterion medians of `benches/coupled_step.rs`
+//! quoted in the README ("Speed": 0.40 µs per coupled step at N_d = N_o = 20, 1.22 µs at
+//! 80, 0.46 µs per vacuum plate step at N_d = 80), times [`DEV_MARGIN`]. The other work
+//! (static solves, dense modal analyses, linearised responses, conic solves, design
+//! evaluations): one call timed with `Instant` in the dev profile (which builds microjet
+//! and nalgebra at opt-level 3, clarabel at 2) on this 2-core machine while other builds
+//! ran, 2026-12-16; the largest per-node value over N_d = 80, 200, 400. Every shipped
+//! study's projection is above its measured run time (`reproduce --list` against the
+//! run-time table of `figures/REPORT.md`): the studies that stop early (periodic runs,
+//! bisections) are counted at the most their spec allows.
 
 use crate::experiment::spec::ExperimentFile;
 use crate::model::actuator::Environment;
@@ -70,18 +77,22 @@ pub const STEP_PLATE_NODE_S: f64 = 0.0058e-6;
 /// `work_costs/coupled_step` 1.22 µs at N = 80 less the plate's 0.46 µs).
 pub const STEP_ORIFICE_NODE_S: f64 = 0.0095e-6;
 /// A static plate solve per node (assembly, banded factorisation, one solve), s
-/// (`work_costs/static_solve`).
-pub const STATIC_SOLVE_NODE_S: f64 = 0.25e-6;
-/// A dense modal analysis per node³ (nalgebra's symmetric eigensolver), s
-/// (`work_costs/modal_analysis`; 1.7 s at 1000 nodes).
-pub const DENSE_MODES_NODE3_S: f64 = 1.7e-9;
-/// A linearised frequency response per plate node (complex banded solve), s
-/// (`work_costs/linear_response`).
-pub const LINEAR_RESPONSE_NODE_S: f64 = 0.3e-6;
-/// One conic solve of the design problem (Clarabel), s (`work_costs/design_solve`).
+/// (measured 0.12, 0.32, 0.26 µs per node at N_d = 80, 200, 400: module doc).
+pub const STATIC_SOLVE_NODE_S: f64 = 0.35e-6;
+/// A dense modal analysis per node³ (nalgebra's symmetric eigensolver), s (measured
+/// 10 ms, 65 ms, 0.43 s at N_d = 80, 200, 400, i.e. 20, 8.2, 6.8 ns per node³: module
+/// doc; at the 80 nodes of the paper's grids it is a few milliseconds either way).
+pub const DENSE_MODES_NODE3_S: f64 = 8.5e-9;
+/// A linearised frequency response per plate node³ (its dense complex solve), s
+/// (measured 3.2 ms, 40 ms, 0.28 s at N_d = 80, 200, 400, i.e. 6.2, 5.0, 4.4 ns per
+/// node³: module doc).
+pub const LINEAR_RESPONSE_NODE3_S: f64 = 6.5e-9;
+/// One conic solve of the design problem (Clarabel), s (measured 1.5 ms for
+/// `design_flight.toml`'s problem: module doc).
 pub const DESIGN_SOLVE_S: f64 = 2e-3;
-/// One design evaluated by the brute-force grid, s (`work_costs/design_evaluation`).
-pub const DESIGN_EVALUATION_S: f64 = 1e-6;
+/// One design evaluated by the brute-force grid, s of one core (measured: 9⁵ × 30
+/// designs of `design_flight.toml` in 3.0 s on both cores, 3.3 µs each per core).
+pub const DESIGN_EVALUATION_S: f64 = 3.5e-6;
 /// The dev profile and a busy machine on top of the release timings: measured 1.3× for
 /// the dev profile (callgrind instruction counts of 10⁵ coupled steps, dev vs release)
 /// and up to 3× for a machine shared with builds (COMMON.md); 4 covers both.
@@ -288,14 +299,17 @@ impl Estimate {
             ));
         }
         if over(self.seconds, limits.seconds) {
+            // The parts are named once: with the steps when those are over too.
+            let what = if !reasons.is_empty() {
+                String::new()
+            } else if self.parts.is_empty() {
+                " (no time stepping)".to_string()
+            } else {
+                format!(" ({})", self.parts.join(", "))
+            };
             reasons.push(format!(
-                "its projected computing time is ≈ {} ({}), above the limit of {}",
+                "its projected computing time is ≈ {}{what}, above the limit of {}",
                 duration(self.seconds),
-                if self.parts.is_empty() {
-                    "no time stepping".to_string()
-                } else {
-                    self.parts.join(", ")
-                },
                 duration(limits.seconds)
             ));
         }
@@ -307,12 +321,22 @@ impl Estimate {
         } else {
             self.drivers.join(", ")
         };
+        let only_memory = !over(self.steps, limits.steps) && !over(self.seconds, limits.seconds);
+        let proceed = if only_memory {
+            "reduce them (no override lifts the memory limit: past it the process could \
+             only abort)"
+                .to_string()
+        } else {
+            format!(
+                "reduce them, or accept the cost with `allow_long_run = true` (or \
+                 `max_steps = {}`) at the top of the file, before its first table, or run \
+                 `reproduce --allow-long`",
+                ((self.steps * 1.01).ceil() as u64).max(1)
+            )
+        };
         Some(format!(
-            "the study {}. The cost is driven by {drivers}: reduce them, or accept the cost \
-             with `allow_long_run = true` (or `max_steps = {}`) at the top of the file, \
-             before its first table, or run `reproduce --allow-long`",
+            "the study {}. The cost is driven by {drivers}: {proceed}",
             reasons.join("; "),
-            ((self.steps * 1.01).ceil() as u64).max(1)
         ))
     }
 
@@ -344,21 +368,26 @@ impl Limits {
         seconds: MAX_SECONDS,
     };
 
-    /// The limits `file` runs under (None: none at all): the file's `allow_long_run`
-    /// or `allow_long` (the command line's `--allow-long`) lift them; its `max_steps`
-    /// replaces the step limit and lifts the time limit.
-    pub fn for_file(file: &ExperimentFile, allow_long: bool) -> Option<Limits> {
+    /// The limits `file` runs under: the file's `allow_long_run` or `allow_long` (the
+    /// command line's `--allow-long`) lift the step and time limits; its `max_steps`
+    /// replaces the step limit and lifts the time limit. The memory limit holds under
+    /// every override: past it the process could only abort.
+    pub fn for_file(file: &ExperimentFile, allow_long: bool) -> Limits {
         if allow_long || file.allow_long_run {
-            return None;
+            return Limits {
+                steps: f64::INFINITY,
+                seconds: f64::INFINITY,
+                ..Limits::DEFAULT
+            };
         }
-        Some(match file.max_steps {
+        match file.max_steps {
             Some(n) => Limits {
                 steps: n as f64,
                 seconds: f64::INFINITY,
                 ..Limits::DEFAULT
             },
             None => Limits::DEFAULT,
-        })
+        }
     }
 }
 

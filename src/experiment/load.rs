@@ -138,7 +138,7 @@ fn check_work(file: &ExperimentFile, device: &Device, options: LoadOptions, c: &
         c.push(field.as_str(), message.as_str());
     }
     if let Some(why) =
-        Limits::for_file(file, options.allow_long).and_then(|limits| estimate.refusal(&limits))
+        estimate.refusal(&Limits::for_file(file, options.allow_long))
     {
         c.push(estimate.refusal_field(), why);
     }

@@ -237,9 +237,7 @@ pub fn estimate_work(
         .iter()
         .map(|(field, message)| format!("`{field}` {message}"))
         .collect();
-    if let Some(why) = estimate::Limits::for_file(file, experiment.allow_long)
-        .and_then(|limits| estimate.refusal(&limits))
-    {
+    if let Some(why) = estimate.refusal(&estimate::Limits::for_file(file, experiment.allow_long)) {
         reasons.push(format!("`{}`: {why}", estimate.refusal_field()));
     }
     let refusal = (!reasons.is_empty()).then(|| reasons.join("; "));

@@ -25,8 +25,9 @@ pub struct ExperimentFile {
     /// Order in the report and the viewer (lower first).
     #[serde(default)]
     pub order: i32,
-    /// Run even when the study's estimated work is over the limits
+    /// Run even when the study's estimated steps or computing time are over the limits
     /// (`experiment::estimate::Limits`): the user has seen the estimate and accepts it.
+    /// The memory limit stays.
     #[serde(default)]
     pub allow_long_run: bool,
     /// The most time steps this study may take, in place of the default limit of 10⁹

@@ -8,7 +8,7 @@
 
 use super::compute::resonator;
 use crate::experiment::estimate::{
-    DENSE_MODES_NODE3_S, Estimate, LINEAR_RESPONSE_NODE_S, TimeScales, golden_evaluations,
+    DENSE_MODES_NODE3_S, Estimate, LINEAR_RESPONSE_NODE3_S, TimeScales, golden_evaluations,
     plate_mode, step_seconds, time_step,
 };
 use crate::experiment::spec::{ExperimentFile, FrequencyResponseSpec};
@@ -73,10 +73,10 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &FrequencyResponse
         e.runs("longer settling checks", 2.0, steps_at(f_fast, longer), step_s);
     }
     let fine = 8.0 * n;
-    let linear_s = LINEAR_RESPONSE_NODE_S * g.diaphragm_nodes as f64;
+    let nd = g.diaphragm_nodes as f64;
+    let linear_s = LINEAR_RESPONSE_NODE3_S * nd * nd * nd;
     let fine_golden = 5.0 * golden_evaluations(2.0 * width / 8.0, 1e-3 * spec.peak_tolerance_hz);
     e.work("linearised responses", 3.0 * fine + fine_golden, linear_s);
-    let nd = g.diaphragm_nodes as f64;
     e.work("dense modal analysis", 1.0, DENSE_MODES_NODE3_S * nd * nd * nd);
     // As the progress the study reports: 9 per sweep point, the refinements, 6 more.
     let evaluations = ((0.3 * f_n / spec.peak_tolerance_hz).ln() / 0.48).ceil() + 2.0;

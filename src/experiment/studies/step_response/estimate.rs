@@ -1,8 +1,8 @@
 //! The work of the Fig. 5 study: one coupled run per radius of the duration `compute`
 //! chooses, at its time step; memory: each radius's plotted series (≤ `max_points`)
-//! and, at most, its rise candidates (`stream::RISE_CAP`). Δt is judged against plate
-//! mode 1 and every radius's Helmholtz period and viscous time; an explicit
-//! `duration_us` against the same scales and the puff time constants.
+//! and, at most, the rise candidates (`stream::RISE_CAP`) of the runs in parallel. Δt
+//! is judged against plate mode 1 and every radius's Helmholtz period and viscous time;
+//! an explicit `duration_us` against the same scales and the puff time constants.
 
 use super::stream::{RISE_CANDIDATE_BYTES, RISE_CAP};
 use crate::experiment::estimate::{
@@ -66,9 +66,11 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &StepResponseSpec)
         radii * ((steps + 1.0) / stride).ceil(),
         SAMPLE_BYTES,
     );
+    // Rise candidates live as long as their run: as many at once as runs in parallel.
+    let at_once = radii.min(rayon::current_num_threads() as f64);
     e.record(
         "rise candidates at most",
-        radii * steps.min(RISE_CAP as f64),
+        at_once * steps.min(RISE_CAP as f64),
         RISE_CANDIDATE_BYTES,
     );
     let n = g.diaphragm_nodes as f64;
