@@ -28,7 +28,8 @@ struct Args {
     /// `fig7.correction_factor`, which select their study).
     #[arg(long, num_args = 1..)]
     only: Vec<String>,
-    /// List the studies and exit.
+    /// List the studies with their estimated work (time steps, simulations, memory of
+    /// the recordings, projected computing time) and exit.
     #[arg(long)]
     list: bool,
     /// Run studies whose estimated work is over the limits (10⁹ time steps, 1 GiB of
@@ -188,8 +189,10 @@ fn run() -> Result<ExitCode> {
     ))
 }
 
-/// `--list`: id, kind and title of every selected study.
+/// `--list`: id, kind and title of every selected study, and the estimate of its work
+/// (what the loader held to the limits).
 fn list(experiments: &[Experiment]) {
+    use microjet::experiment::estimate::number;
     for e in experiments {
         println!(
             "{:<16} {:<20} {}",
@@ -197,6 +200,18 @@ fn list(experiments: &[Experiment]) {
             e.file.kind.name(),
             e.file.title
         );
+        match experiment::estimate_work(e) {
+            Ok((w, _)) => println!(
+                "{:<16} {} steps in {} simulations, {} recorded samples ({} MiB), ≈ {} s projected",
+                "",
+                number(w.steps),
+                number(w.simulations),
+                number(w.samples),
+                number(w.bytes / 1_048_576.0),
+                number(w.seconds)
+            ),
+            Err(err) => println!("{:<16} no estimate: {err}", ""),
+        }
     }
 }
 
