@@ -152,8 +152,11 @@ impl Estimate {
         self.steps += steps;
         self.seconds += steps * step_s;
         if count > 0.0 {
-            self.parts
-                .push(format!("{} {what} × {} steps", number(count), number(steps_each)));
+            self.parts.push(format!(
+                "{} {what} × {} steps",
+                number(count),
+                number(steps_each)
+            ));
         }
     }
 
@@ -182,6 +185,13 @@ impl Estimate {
     pub fn driver(&mut self, field: &str) {
         if !self.drivers.iter().any(|d| d == field) {
             self.drivers.push(field.to_string());
+        }
+    }
+
+    /// Fields that drive the cost, in order ([`driver`](Self::driver) each).
+    pub fn drivers_are(&mut self, fields: &[&str]) {
+        for field in fields {
+            self.driver(field);
         }
     }
 
@@ -292,7 +302,7 @@ impl Estimate {
         }
         if over(self.bytes, limits.bytes) {
             reasons.push(format!(
-                "its recordings take ≈ {} ({}), above the limit of {}",
+                "keeps ≈ {} of recordings ({}), above the limit of {}",
                 bytes(self.bytes),
                 self.records.join(", "),
                 bytes(limits.bytes)
@@ -308,7 +318,7 @@ impl Estimate {
                 format!(" ({})", self.parts.join(", "))
             };
             reasons.push(format!(
-                "its projected computing time is ≈ {}{what}, above the limit of {}",
+                "would compute for ≈ {}{what}, above the limit of {}",
                 duration(self.seconds),
                 duration(limits.seconds)
             ));
@@ -421,6 +431,13 @@ impl TimeScales {
         }
     }
 
+    /// The scales of plate mode 1 alone ([`add_plate`](Self::add_plate)).
+    pub fn of_plate(mode: &Mode) -> TimeScales {
+        let mut scales = TimeScales::default();
+        scales.add_plate(mode);
+        scales
+    }
+
     /// Plate mode 1 (`plate_mode`): its period (resolved) and, when damped, its decay
     /// time 1/(ζω₁).
     pub fn add_plate(&mut self, mode: &Mode) {
@@ -499,7 +516,11 @@ pub fn time_step(file: &ExperimentFile, default_dt: f64) -> (f64, &'static str) 
 /// refine.
 pub fn golden_evaluations(width: f64, tol: f64) -> f64 {
     let n = (width / tol).ln() / (1.0 / 0.618_034_f64).ln();
-    if n.is_finite() { n.ceil().max(0.0) + 2.0 } else { 0.0 }
+    if n.is_finite() {
+        n.ceil().max(0.0) + 2.0
+    } else {
+        0.0
+    }
 }
 
 /// A count or size in messages: integers below 10⁵ as they are, else 2 significant
@@ -565,7 +586,10 @@ mod tests {
         e.runs("sweep points", 10.0, 2e8, 1e-6);
         e.driver("resonance.sweep_hz.points");
         let why = e.refusal(&Limits::DEFAULT).expect("over");
-        assert!(why.contains("needs ≈ 2e9 time steps (10 sweep points × 2e8 steps)"), "{why}");
+        assert!(
+            why.contains("needs ≈ 2e9 time steps (10 sweep points × 2e8 steps)"),
+            "{why}"
+        );
         assert!(why.contains("driven by resonance.sweep_hz.points"), "{why}");
         assert!(why.contains("max_steps = 2020000000"), "{why}");
         let lifted = Limits {
@@ -576,6 +600,9 @@ mod tests {
         assert!(e.refusal(&lifted).is_none());
         let mut nan = Estimate::default();
         nan.steps = f64::NAN;
-        assert!(nan.refusal(&Limits::DEFAULT).is_some(), "NaN counts as over");
+        assert!(
+            nan.refusal(&Limits::DEFAULT).is_some(),
+            "NaN counts as over"
+        );
     }
 }

@@ -34,15 +34,13 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &CrossingSpec) -> 
     };
     let (dt, dt_field) = time_step(file, 1.0 / (frequency * g.steps_per_period as f64));
     e.check_dt(dt_field, dt, &scales(device, &mode, spec, frequency));
-    for field in [
+    e.drivers_are(&[
         dt_field,
         "crossing.max_cycles",
         "crossing.range_mm.points",
         "grid.orifice_nodes",
         "grid.diaphragm_nodes",
-    ] {
-        e.driver(field);
-    }
+    ]);
     let coupled = step_seconds(Environment::Coupled, g.diaphragm_nodes, g.orifice_nodes);
     let periodic_steps = spec.max_cycles as f64 / (frequency * dt);
     let stiff = spec
@@ -90,8 +88,7 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &CrossingSpec) -> 
 
 /// Plate mode 1, the drive periods and the gas at both ends of the swept range.
 fn scales(device: &Device, mode: &Mode, spec: &CrossingSpec, frequency: f64) -> TimeScales {
-    let mut scales = TimeScales::default();
-    scales.add_plate(mode);
+    let mut scales = TimeScales::of_plate(mode);
     scales.add_drive(frequency, "");
     for f in &spec.sensitivity_frequencies {
         if let FrequencySpec::Hz(hz) = f {
@@ -138,7 +135,12 @@ fn bisection_evaluations(spec: &CrossingSpec) -> f64 {
 
 /// The dense modal analyses of every resolved frequency and, for a deflection-peak
 /// drive, its golden-section search of vacuum responses.
-fn frequency_resolutions(e: &mut Estimate, file: &ExperimentFile, spec: &CrossingSpec, mode: &Mode) {
+fn frequency_resolutions(
+    e: &mut Estimate,
+    file: &ExperimentFile,
+    spec: &CrossingSpec,
+    mode: &Mode,
+) {
     let g = &file.grid;
     let f_n = mode.frequency_hz;
     let named = std::iter::once(file.drive.frequency.unwrap_or(FrequencySpec::Hz(f_n)))
@@ -152,7 +154,11 @@ fn frequency_resolutions(e: &mut Estimate, file: &ExperimentFile, spec: &Crossin
         }
     }
     let n = g.diaphragm_nodes as f64;
-    e.work("dense modal analyses", resolutions, DENSE_MODES_NODE3_S * n * n * n);
+    e.work(
+        "dense modal analyses",
+        resolutions,
+        DENSE_MODES_NODE3_S * n * n * n,
+    );
     // As `resolve_frequency`: settle e^-12 of the plate's decay, 4 periods, Δt = T₁/spp.
     let decay = (mode.damping_ratio * 2.0 * PI * f_n).max(1e-3 * f_n);
     let (dt, _) = time_step(file, 1.0 / (f_n * g.steps_per_period as f64));

@@ -5,10 +5,10 @@
 use super::{actuator, helmholtz, pareto, problem};
 use crate::design::DesignSolution;
 use crate::design::problem::DesignProblem;
+use crate::experiment::Experiment;
 use crate::experiment::estimate::{DESIGN_SOLVE_S, Estimate};
 use crate::experiment::spec::{DesignStudy, ExperimentFile};
 use crate::experiment::studies::estimate as estimate_of;
-use crate::experiment::Experiment;
 use crate::model::device::Device;
 
 /// The estimate of the design study the file's `[design]` table names.

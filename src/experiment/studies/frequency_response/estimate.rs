@@ -28,8 +28,7 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &FrequencyResponse
     let settle = spec.settle_e_folds / slowest;
     let f_fast = f_n.max(res.eq13_hz);
     let range = &spec.frequency_hz;
-    let mut scales = TimeScales::default();
-    scales.add_plate(&mode);
+    let mut scales = TimeScales::of_plate(&mode);
     scales.add_gas(
         &device.air,
         device.orifice.radius,
@@ -42,15 +41,13 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &FrequencyResponse
     let dt_at = |hz: f64| time_step(file, 1.0 / (g.steps_per_period as f64 * hz.max(f_fast)));
     let (dt_fast, dt_field) = dt_at(range.to);
     e.check_dt(dt_field, dt_fast, &scales);
-    for field in [
+    e.drivers_are(&[
         dt_field,
         "frequency_response.frequency_hz.points",
         "frequency_response.settle_e_folds",
         "frequency_response.periods",
         "grid.orifice_nodes",
-    ] {
-        e.driver(field);
-    }
+    ]);
     let periods = spec.periods as f64;
     let steps_at = |hz: f64, settle: f64| (settle + periods / hz) / dt_at(hz).0;
     let step_s = step_seconds(Environment::Coupled, g.diaphragm_nodes, g.orifice_nodes);
@@ -65,19 +62,33 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &FrequencyResponse
     };
     let width = f_fast * (ratio - 1.0 / ratio);
     let refinements = 2.0 * golden_evaluations(width, spec.peak_tolerance_hz);
-    e.runs("peak refinements", refinements, steps_at(f_fast, settle), step_s);
+    e.runs(
+        "peak refinements",
+        refinements,
+        steps_at(f_fast, settle),
+        step_s,
+    );
     e.runs("linearity runs", 2.0, steps_at(f_fast, settle), step_s);
     if spec.settle_check_factor > 1.0 {
         let longer = settle * spec.settle_check_factor;
         e.runs("settling checks", 2.0, steps_at(f_fast, settle), step_s);
-        e.runs("longer settling checks", 2.0, steps_at(f_fast, longer), step_s);
+        e.runs(
+            "longer settling checks",
+            2.0,
+            steps_at(f_fast, longer),
+            step_s,
+        );
     }
     let fine = 8.0 * n;
     let nd = g.diaphragm_nodes as f64;
     let linear_s = LINEAR_RESPONSE_NODE3_S * nd * nd * nd;
     let fine_golden = 5.0 * golden_evaluations(2.0 * width / 8.0, 1e-3 * spec.peak_tolerance_hz);
     e.work("linearised responses", 3.0 * fine + fine_golden, linear_s);
-    e.work("dense modal analysis", 1.0, DENSE_MODES_NODE3_S * nd * nd * nd);
+    e.work(
+        "dense modal analysis",
+        1.0,
+        DENSE_MODES_NODE3_S * nd * nd * nd,
+    );
     // As the progress the study reports: 9 per sweep point, the refinements, 6 more.
     let evaluations = ((0.3 * f_n / spec.peak_tolerance_hz).ln() / 0.48).ceil() + 2.0;
     e.set_progress(9.0 * n + 2.0 * evaluations.max(0.0) + 6.0);

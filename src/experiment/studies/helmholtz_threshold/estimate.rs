@@ -36,25 +36,25 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &HelmholtzThreshol
         steps_per_period: g.steps_per_period,
     };
     let plan = Plan::new(spec, head, &criteria(spec));
-    let mut scales = TimeScales::default();
-    scales.add_plate(&mode);
+    let mut scales = TimeScales::of_plate(&mode);
     if let (Some(lo), Some(hi)) = (plan.radii.first(), plan.radii.last()) {
-        for (r_um, at) in [(lo, " at the smallest radius"), (hi, " at the largest radius")] {
+        for (r_um, at) in [
+            (lo, " at the smallest radius"),
+            (hi, " at the largest radius"),
+        ] {
             scales.add_gas(&air, r_um * 1e-6, l, volume, at);
         }
     }
     let (dt, dt_field) = time_step(file, plate_period / g.steps_per_period as f64);
     e.check_dt(dt_field, dt, &scales);
-    for field in [
+    e.drivers_are(&[
         dt_field,
         "helmholtz_threshold.orifice_radius_um.points",
         "helmholtz_threshold.zoom_radius_um.points",
         "helmholtz_threshold.helmholtz_periods",
         "helmholtz_threshold.sensitivity_steps_per_period",
         "grid.orifice_nodes",
-    ] {
-        e.driver(field);
-    }
+    ]);
     // As `Runner::config`: the file's Δt, or a sensitivity run's own T₁/spp.
     let steps = |s: &Setting| {
         let dt = if s.steps_per_period == g.steps_per_period {
@@ -68,7 +68,10 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &HelmholtzThreshol
     let per_bisection = plan.per_bisection(spec);
     let sweep = plan.jobs.iter().map(|(_, s)| (*s, 1.0));
     let bisections = plan.tasks.iter().map(|(s, _)| (*s, per_bisection + 1.0));
-    for (what, runs) in [("sweep runs", by_setting(sweep)), ("bisection runs", by_setting(bisections))] {
+    for (what, runs) in [
+        ("sweep runs", by_setting(sweep)),
+        ("bisection runs", by_setting(bisections)),
+    ] {
         for (s, count) in runs {
             let what = match s.environment {
                 Environment::RigidDiaphragm => format!("{what} (rigid diaphragm)"),

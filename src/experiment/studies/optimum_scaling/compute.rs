@@ -120,16 +120,7 @@ pub fn compute(
     }
     let mut gs = spec.g_um.clone();
     gs.sort_by(f64::total_cmp);
-    let mut variants = vec![Variant::Dynamic(1.0)];
-    variants.extend(
-        spec.sensitivity_damping_factors
-            .iter()
-            .filter(|k| **k != 1.0)
-            .map(|k| Variant::Dynamic(*k)),
-    );
-    if spec.instantaneous_limit {
-        variants.push(Variant::Instantaneous);
-    }
+    let variants = variants(spec);
     let jobs: Vec<(usize, f64)> = (0..variants.len())
         .flat_map(|v| gs.iter().map(move |g| (v, *g)))
         .collect();
@@ -275,6 +266,22 @@ fn scale(ctx: &Context<'_>, spec_g_um: f64, variant: Variant) -> Result<Scale, S
         plate_period,
         initial_pressure: p,
     })
+}
+
+/// The damping variants of the study: the file's damping first, then the other
+/// sensitivity factors, then the instantaneous limit when asked for.
+pub(super) fn variants(spec: &OptimumScalingSpec) -> Vec<Variant> {
+    let mut variants = vec![Variant::Dynamic(1.0)];
+    variants.extend(
+        spec.sensitivity_damping_factors
+            .iter()
+            .filter(|k| **k != 1.0)
+            .map(|k| Variant::Dynamic(*k)),
+    );
+    if spec.instantaneous_limit {
+        variants.push(Variant::Instantaneous);
+    }
+    variants
 }
 
 /// Peak jet velocity at orifice radius `r` (m).

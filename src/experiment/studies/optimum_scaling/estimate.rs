@@ -4,7 +4,7 @@
 //! time step and duration `objective` gives it. Δt is judged at every g against the
 //! plate's mode 1 and the Helmholtz period and viscous time over the searched radii.
 
-use super::compute::Variant;
+use super::compute::{Variant, variants};
 use crate::experiment::estimate::{
     DENSE_MODES_NODE3_S, Estimate, TimeScales, golden_evaluations, number, plate_mode,
     step_seconds, time_step,
@@ -19,30 +19,20 @@ use crate::theory;
 pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &OptimumScalingSpec) -> Estimate {
     let mut e = Estimate::default();
     let g = &file.grid;
-    let mut variants = vec![Variant::Dynamic(1.0)];
-    variants.extend(
-        spec.sensitivity_damping_factors
-            .iter()
-            .filter(|k| **k != 1.0)
-            .map(|k| Variant::Dynamic(*k)),
-    );
-    if spec.instantaneous_limit {
-        variants.push(Variant::Instantaneous);
-    }
+    let variants = variants(spec);
     let dt_field = time_step(file, f64::NAN).1;
-    for field in [
+    e.drivers_are(&[
         dt_field,
         "optimum_scaling.g_um",
         "optimum_scaling.radius_ratio.points",
         "optimum_scaling.puff_time_constants",
         "grid.orifice_nodes",
-    ] {
-        e.driver(field);
-    }
+    ]);
     let ratios = spec.radius_ratio.values();
     let r = &spec.radius_ratio;
     let spacing = (r.to / r.from).ln() / (r.points.max(2) - 1) as f64;
-    let evaluations = ratios.len() as f64 + golden_evaluations(2.0 * spacing, spec.radius_tolerance);
+    let evaluations =
+        ratios.len() as f64 + golden_evaluations(2.0 * spacing, spec.radius_tolerance);
     // (runs, steps) of the coupled and the rigid-diaphragm variants.
     let mut totals = [(0.0, 0.0); 2];
     for &g_um in &spec.g_um {
@@ -64,7 +54,11 @@ pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &OptimumScalingSp
     }
     let n = g.diaphragm_nodes as f64;
     let analyses = (variants.len() + 1) as f64 * spec.g_um.len() as f64;
-    e.work("dense modal analyses", analyses, DENSE_MODES_NODE3_S * n * n * n);
+    e.work(
+        "dense modal analyses",
+        analyses,
+        DENSE_MODES_NODE3_S * n * n * n,
+    );
     e.set_progress((variants.len() * spec.g_um.len()) as f64);
     e
 }
@@ -100,9 +94,14 @@ fn scale_steps(
     let mut most: f64 = 0.0;
     for k in ratios {
         let r = k * eq27;
-        let mut scales = TimeScales::default();
-        scales.add_plate(&mode);
-        let t_h = scales.add_gas(&air, r, l, v, &format!("{at}, R_o = {} µm", number(r * 1e6)));
+        let mut scales = TimeScales::of_plate(&mode);
+        let t_h = scales.add_gas(
+            &air,
+            r,
+            l,
+            v,
+            &format!("{at}, R_o = {} µm", number(r * 1e6)),
+        );
         let (dt, _) = time_step(
             file,
             plate_period.min(t_h) / file.grid.steps_per_period as f64,

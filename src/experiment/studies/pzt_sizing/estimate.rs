@@ -19,16 +19,17 @@ fn search(range: &RangeSpec, points: usize, tol: f64, unit: f64) -> f64 {
 /// The PZT-sizing estimate.
 pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &PztSizingSpec) -> Estimate {
     let mut e = Estimate::default();
-    for field in [
+    e.drivers_are(&[
         "pzt_sizing.scan_points",
         "pzt_sizing.thickness_um.points",
         "pzt_sizing.radius_mm.points",
         "pzt_sizing.sensitivity_nodes",
         "grid.diaphragm_nodes",
-    ] {
-        e.driver(field);
-    }
-    let (t_tol, r_tol) = (spec.thickness_tolerance_um * UM, spec.radius_tolerance_mm * MM);
+    ]);
+    let (t_tol, r_tol) = (
+        spec.thickness_tolerance_um * UM,
+        spec.radius_tolerance_mm * MM,
+    );
     let scan = spec.scan_points;
     let best_r = search(&spec.radius_mm, scan, r_tol, MM);
     let best_t = search(&spec.thickness_um, scan, t_tol, UM);
@@ -48,7 +49,11 @@ pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &PztSizingSpec) -
         + 4.0 * (best_t + best_r + joint) // the variants
         + 16.0; // their values and the pairs
     let per_solve = |nodes: usize| STATIC_SOLVE_NODE_S * nodes as f64;
-    e.work("static plate solves", study, per_solve(file.grid.diaphragm_nodes));
+    e.work(
+        "static plate solves",
+        study,
+        per_solve(file.grid.diaphragm_nodes),
+    );
     let headline = match spec.headline_search {
         SizingSearch::OneAtATime => best_t + best_r,
         SizingSearch::Joint => {
@@ -62,14 +67,19 @@ pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &PztSizingSpec) -
         }
     };
     for &nodes in &spec.sensitivity_nodes {
-        e.work("static plate solves (grid sensitivity)", headline, per_solve(nodes));
+        e.work(
+            "static plate solves (grid sensitivity)",
+            headline,
+            per_solve(nodes),
+        );
     }
     e.work(
         "static plate solves (Poisson-ratio sensitivity)",
         headline * spec.sensitivity_poisson_ratios.len() as f64,
         per_solve(file.grid.diaphragm_nodes),
     );
-    let sensitivities = (spec.sensitivity_nodes.len() + spec.sensitivity_poisson_ratios.len()) as f64;
+    let sensitivities =
+        (spec.sensitivity_nodes.len() + spec.sensitivity_poisson_ratios.len()) as f64;
     e.set_progress(3.0 * nt + 2.0 * nr + 12.0 + sensitivities);
     e
 }

@@ -16,7 +16,11 @@ fn refinement_evaluations(spec: &ResonanceSpec) -> f64 {
     let per_peak = ((spec.sweep_hz.to - spec.sweep_hz.from) / spec.peak_tolerance_hz)
         .log(1.618)
         .ceil();
-    2.0 * if per_peak.is_finite() { per_peak.max(0.0) } else { 0.0 }
+    2.0 * if per_peak.is_finite() {
+        per_peak.max(0.0)
+    } else {
+        0.0
+    }
 }
 
 /// The Fig. 2 estimate.
@@ -27,19 +31,16 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &ResonanceSpec) ->
         return e;
     };
     let f_n = mode.frequency_hz;
-    let mut scales = TimeScales::default();
-    scales.add_plate(&mode);
+    let mut scales = TimeScales::of_plate(&mode);
     scales.add_drive(spec.sweep_hz.to, " at resonance.sweep_hz.to");
     let (dt, dt_field) = time_step(file, 1.0 / (f_n * g.steps_per_period as f64));
     e.check_dt(dt_field, dt, &scales);
-    for field in [
+    e.drivers_are(&[
         dt_field,
         "resonance.sweep_hz.points",
         "resonance.periods",
         "grid.diaphragm_nodes",
-    ] {
-        e.driver(field);
-    }
+    ]);
     // As `compute`: settle for e^-12 of the slowest decay, then `periods` periods.
     let settle = 12.0 / (mode.damping_ratio * 2.0 * PI * f_n).max(1e-3 * f_n);
     let periods = spec.periods as f64;

@@ -23,8 +23,7 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &StepResponseSpec)
     };
     let air = device.air;
     let (l, volume) = (device.orifice.length, device.cavity_volume());
-    let mut scales = TimeScales::default();
-    scales.add_plate(&mode);
+    let mut scales = TimeScales::of_plate(&mode);
     // As `compute`: Δt from the shortest of the plate's and the radii's Helmholtz
     // periods, the duration from the longest puff time constant or Helmholtz periods.
     let mut shortest = 1.0 / mode.frequency_hz;
@@ -53,9 +52,12 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &StepResponseSpec)
             longest
         }
     };
-    for field in [dt_field, "step_response.orifice_radii_um", "grid.orifice_nodes"] {
-        e.driver(field);
-    }
+    e.drivers_are(&[
+        dt_field,
+        "step_response.orifice_radii_um",
+        "grid.orifice_nodes",
+        "step_response.max_points",
+    ]);
     let steps = (duration / dt).round().max(1.0);
     let radii = spec.orifice_radii_um.len() as f64;
     let step_s = step_seconds(Environment::Coupled, g.diaphragm_nodes, g.orifice_nodes);

@@ -10,8 +10,7 @@ use super::compute::TRACE_POINTS;
 use crate::design::PuffTimeModel;
 use crate::design::verify::shortest_time_scale;
 use crate::experiment::estimate::{
-    DESIGN_EVALUATION_S, Estimate, MAX_DURATION_IN_TIME_SCALES, SAMPLE_BYTES, number,
-    step_seconds,
+    DESIGN_EVALUATION_S, Estimate, MAX_DURATION_IN_TIME_SCALES, SAMPLE_BYTES, number, step_seconds,
 };
 use crate::experiment::spec::{DesignSpec, ExperimentFile};
 use crate::model::actuator::Environment;
@@ -53,7 +52,12 @@ pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &DesignSpec) -> E
         }
         e.driver(field);
         e.driver("design.verification.steps_per_time_scale");
-        verification(&mut e, file, v.duration_response_times, v.steps_per_time_scale);
+        verification(
+            &mut e,
+            file,
+            v.duration_response_times,
+            v.steps_per_time_scale,
+        );
     }
     e.set_progress(3.0);
     e
@@ -81,7 +85,11 @@ fn verification(e: &mut Estimate, file: &ExperimentFile, duration: f64, steps: O
     let t_end = (duration * perf.response_time).max(1.1 * bound);
     let steps = (t_end / dt).round().max(0.0);
     let r = &problem.requirements;
-    let step_s = step_seconds(Environment::Coupled, r.diaphragm_nodes, file.grid.orifice_nodes);
+    let step_s = step_seconds(
+        Environment::Coupled,
+        r.diaphragm_nodes,
+        file.grid.orifice_nodes,
+    );
     e.runs("coupled run of the optimum", 1.0, steps, step_s);
     e.record(
         "trace samples of the optimum's run",
