@@ -193,6 +193,10 @@ impl PuffWatch {
         if self.count.is_multiple_of(self.stride) {
             self.trace.push([t, u]);
         }
+        if self.count == 0 {
+            // Without a larger sample (all NaN), the peak stays the first one's.
+            self.peak_time = t;
+        }
         if u > self.peak {
             self.peak = u;
             self.peak_time = t;
@@ -219,7 +223,10 @@ mod tests {
     use super::*;
 
     /// The stored-history measurement [`PuffWatch`] replaces (the oracle).
-    fn stored(samples: &[[f64; 2]], trace_points: usize) -> (f64, f64, f64, Option<f64>, Vec<[f64; 2]>) {
+    fn stored(
+        samples: &[[f64; 2]],
+        trace_points: usize,
+    ) -> (f64, f64, f64, Option<f64>, Vec<[f64; 2]>) {
         let (i_peak, peak) = samples
             .iter()
             .enumerate()
@@ -244,7 +251,13 @@ mod tests {
             |t| t * (-t).exp() - 0.02 * (3.0 * t).sin() * (-0.3 * t).exp(),
             |t| (t * 2.0).sin() * (1.0 + 0.1 * t),
             |t| -t,
-            |t| if t < 1.0 { f64::NAN } else { (-(t - 3.0).powi(2)).exp() },
+            |t| {
+                if t < 1.0 {
+                    f64::NAN
+                } else {
+                    (-(t - 3.0).powi(2)).exp()
+                }
+            },
         ];
         for shape in shapes {
             for (n, points) in [(5000usize, 800usize), (799, 800), (1, 2), (0, 800)] {
