@@ -1,5 +1,7 @@
 //! Cost of one coupled time step (plate + cavity + orifice, predictor–corrector) at
-//! several grid sizes; the per-step cost should be linear in N.
+//! several grid sizes; the per-step cost should be linear in N. And the cost of the
+//! cancellation poll: 10⁴ steps by `Actuator::run_cancellable` (a stop request read
+//! every `poll_interval` steps) against the same steps in a bare `step` loop.
 //! Run with `cargo bench`; results are quoted in the README.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
@@ -57,5 +59,55 @@ fn plate_only_step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, coupled_step, plate_only_step);
+fn cancellable_run(c: &mut Criterion) {
+    use criterion::BatchSize;
+    use microjet::model::actuator::Sample;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    static STOP: AtomicBool = AtomicBool::new(false);
+    const STEPS: u64 = 10_000;
+    let mut group = c.benchmark_group("cancellable_run");
+    let device = Device::crook();
+    let drive = Waveform::Sine {
+        amplitude: device.reference_voltage(),
+        frequency: 1364.0,
+    };
+    let mut config = SimulationConfig::new(2.5e-6);
+    config.diaphragm_nodes = 20;
+    config.orifice_nodes = 20;
+    let start = Actuator::new(device, config).expect("valid device");
+    group.throughput(Throughput::Elements(STEPS));
+    group.bench_function("bare_step_loop/N=20", |b| {
+        b.iter_batched_ref(
+            || start.clone(),
+            |a| {
+                let mut sum = 0.0;
+                for _ in 0..STEPS {
+                    sum += a.step(black_box(&drive)).expect("stable").jet_velocity;
+                }
+                black_box(sum)
+            },
+            BatchSize::LargeInput,
+        )
+    });
+    group.bench_function("run_cancellable/N=20", |b| {
+        b.iter_batched_ref(
+            || start.clone(),
+            |a| {
+                let mut sum = 0.0;
+                a.run_cancellable(
+                    black_box(&drive),
+                    STEPS as f64 * 2.5e-6,
+                    &mut |s: &Sample, _: &Actuator| sum += s.jet_velocity,
+                    &|| STOP.load(Ordering::Relaxed),
+                )
+                .expect("stable");
+                black_box(sum)
+            },
+            BatchSize::LargeInput,
+        )
+    });
+    group.finish();
+}
+
+criterion_group!(benches, coupled_step, plate_only_step, cancellable_run);
 criterion_main!(benches);

@@ -1,5 +1,9 @@
 //! Fuzz target: arbitrary bytes through the experiment loader and, for the inputs
-//! it accepts, the device builder and the regime checks — nothing may panic. A first
+//! it accepts, the device builder, the regime checks and the work estimate — nothing
+//! may panic, and no accepted file (without `allow_long_run` or `max_steps`) is over
+//! the limits of `experiment::estimate` (the property of `tests/suite/bounded.rs`).
+//! Run it with `-timeout=2 -rss_limit_mb=2048`: a slow or memory-hungry input (the
+//! loader never simulates) is then a crash too. A first
 //! byte of 0 switches to raw device parameters (eight f64 from the remaining bytes)
 //! handed to the builder directly, past the loader's checks, so the builder's own
 //! validation is exercised on values no checked file can hold.
@@ -7,6 +11,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
+use microjet::experiment::estimate::Limits;
 use microjet::experiment::load::{build_device, drive_amplitude};
 use microjet::experiment::spec::{DeviceSpec, Preset};
 use microjet::model::regime::{Conditions, regime_warnings};
@@ -57,6 +62,12 @@ fuzz_target!(|data: &[u8]| {
     match microjet::experiment::parse(&text, Path::new("fuzz.toml")) {
         Ok(e) => {
             let f = &e.file;
+            if !f.allow_long_run && f.max_steps.is_none() {
+                let (estimate, refusal) = microjet::experiment::estimate_work(&e)
+                    .expect("an accepted file is estimated");
+                assert!(refusal.is_none(), "accepted, then refused: {refusal:?}");
+                assert!(estimate.refusal(&Limits::DEFAULT).is_none(), "{estimate:?}");
+            }
             if let Ok(device) = build_device(&f.device, f.grid.diaphragm_nodes) {
                 let v = drive_amplitude(&f.drive, &device);
                 let _ = regime_warnings(&device, &conditions(v, f.grid.diaphragm_nodes));

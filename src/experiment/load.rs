@@ -14,16 +14,16 @@
 
 use super::check::Checker;
 use super::diagnostics::parse_structure;
+use super::estimate::Limits;
 use super::problem::Report;
 pub use super::problem::{Excerpt, Problem};
-use super::estimate::Limits;
 use super::spec::ExperimentFile;
-use super::studies::estimate_kind;
-use crate::model::device::Device;
 use super::spec::device::push_model_error;
 pub use super::spec::device::{MAX_D31_PM_PER_V, build_device};
 pub use super::spec::drive::{drive_amplitude, waveform};
 pub use super::spec::grid::{MAX_DIAPHRAGM_NODES, MAX_ORIFICE_NODES};
+use super::studies::estimate_kind;
+use crate::model::device::Device;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -137,9 +137,7 @@ fn check_work(file: &ExperimentFile, device: &Device, options: LoadOptions, c: &
     for (field, message) in &estimate.problems {
         c.push(field.as_str(), message.as_str());
     }
-    if let Some(why) =
-        estimate.refusal(&Limits::for_file(file, options.allow_long))
-    {
+    if let Some(why) = estimate.refusal(&Limits::for_file(file, options.allow_long)) {
         c.push(estimate.refusal_field(), why);
     }
 }

@@ -236,7 +236,9 @@ fn crook_fundamental_frequency_matches_the_measured_1366_hz() {
     )
     .unwrap();
     let (f_deflection, _) = golden_max(
-        |f| steady_response(&device, config, v, f, settings, &|| false).map(|p| p.centre_deflection),
+        |f| {
+            steady_response(&device, config, v, f, settings, &|| false).map(|p| p.centre_deflection)
+        },
         0.8 * f_n,
         1.1 * f_n,
         0.05,

@@ -334,3 +334,79 @@ fn an_unreadable_results_file_is_set_aside_not_lost() {
     assert!(aside.ends_with(b"trunc"));
     assert!(ResultsFile::load(&out.join("results.json")).is_ok());
 }
+
+const FIG5: &str = include_str!("../../experiments/fig5_step_response.toml");
+
+/// One coupled run of hours (Fig. 5 at one radius for 20 ms, 3.7·10⁹ steps, accepted
+/// with `allow_long_run`): one SIGINT must stop it inside its time loop, within a second,
+/// and leave nothing of it: no figure, no section, no empty folder, no temporary.
+#[test]
+fn one_interrupt_stops_a_single_long_simulation_within_a_second() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let long = FIG5
+        .replace("id = \"fig5\"", "id = \"long\"\nallow_long_run = true")
+        .replace("id = \"fig5.", "id = \"long.")
+        .replace("[3.8, 5.8, 7.8, 9.8]", "[9.8]")
+        .replace("puff_time_constants = 5.0", "duration_us = 2e4");
+    let files = write_experiments(&tmp.path().join("experiments"), &["long"], |_| long.clone());
+    let out = tmp.path().join("figures");
+    let mut child = spawn(&files, &out);
+    // Loading (the modal analysis) takes well under a second; then the run steps.
+    std::thread::sleep(Duration::from_millis(2500));
+    assert!(
+        child.try_wait().expect("try_wait").is_none(),
+        "the long run ended on its own"
+    );
+    let sent = Instant::now();
+    let _ = Command::new("kill")
+        .arg("-INT")
+        .arg(child.id().to_string())
+        .status();
+    let code = loop {
+        if let Some(status) = child.try_wait().expect("try_wait") {
+            break status.code();
+        }
+        if sent.elapsed() > Duration::from_secs(10) {
+            let _ = child.kill();
+            panic!("still running 10 s after one SIGINT");
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    };
+    let latency = sent.elapsed();
+    let (_, stderr) = finish(child);
+    eprintln!("one SIGINT: exit {code:?} after {latency:?}");
+    assert_eq!(code, Some(130), "{stderr}");
+    assert!(
+        latency < Duration::from_secs(1),
+        "stopped after {latency:?}"
+    );
+    assert!(
+        stderr.contains("interrupted: long did not finish"),
+        "{stderr}"
+    );
+    let temps = check_outputs(&out, "after one SIGINT");
+    assert!(temps.is_empty(), "temporaries left: {temps:?}");
+    let (files, _) = walk(&out);
+    let names: Vec<String> = files
+        .iter()
+        .filter_map(|p| p.strip_prefix(&out).ok())
+        .map(|p| p.display().to_string())
+        .collect();
+    assert!(
+        names
+            .iter()
+            .all(|n| n == "results.json" || n == "REPORT.md"),
+        "only the run's summary may be written: {names:?}"
+    );
+    assert!(
+        !out.join("sections").exists(),
+        "an empty sections/ was left"
+    );
+    let results = ResultsFile::load(&out.join("results.json")).expect("results");
+    let status = results
+        .studies
+        .iter()
+        .find(|s| s.id == "long")
+        .map(|s| s.status);
+    assert_eq!(status, Some(StudyStatus::Failed));
+}

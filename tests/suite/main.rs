@@ -6,6 +6,7 @@
 //! with a filter, e.g. `cargo test --test suite plate::`.
 
 mod bad_experiments;
+mod bounded;
 mod cfd;
 mod coupled;
 mod design;

@@ -205,8 +205,15 @@ impl Runs<'_> {
 
     fn run_at(&self, hz: f64, s: ResponseSettings) -> Result<ResponsePoint, StudyError> {
         let stop = || self.ctx.cancelled();
-        steady_response(&self.device, self.config_at(hz), self.amplitude, hz, s, &stop)
-            .map_err(|e| self.ctx.model_error(e))
+        steady_response(
+            &self.device,
+            self.config_at(hz),
+            self.amplitude,
+            hz,
+            s,
+            &stop,
+        )
+        .map_err(|e| self.ctx.model_error(e))
     }
 }
 

@@ -3,11 +3,11 @@
 //! from the slowest; per radius the puff, its duration, the volumes out and back in,
 //! and the oscillation after it against Eq. 21 and the exact linear resonator.
 
+use super::stream::{RISE_CAP, StepRecord};
 use crate::closed_form::helmholtz::{oscillating_root, threshold_radius};
 use crate::complex::Complex;
 use crate::experiment::load::{drive_amplitude, waveform};
 use crate::experiment::spec::StepResponseSpec;
-use super::stream::{RISE_CAP, StepRecord};
 use crate::experiment::studies::common::puff::PuffTracker;
 use crate::experiment::studies::common::{config, modes, par_map};
 use crate::experiment::{Context, StudyError};
@@ -264,4 +264,3 @@ fn compare_oscillation(
 /// Lobes smaller than this fraction of Ū_max are not used to measure the oscillation:
 /// the history there is at the level of the pressure iteration's tolerance.
 const LOBE_FLOOR: f64 = 1e-6;
-

@@ -370,7 +370,10 @@ mod tests {
             .map(|&(t, u)| [t * 1e6, u])
             .collect();
         assert_eq!(record.points, points);
-        assert_eq!((record.outflow, record.inflow), volumes(history, i_peak, radius));
+        assert_eq!(
+            (record.outflow, record.inflow),
+            volumes(history, i_peak, radius)
+        );
         assert_eq!(
             record.puff_duration(),
             puff_duration(history, i_peak, level * puff.peak)
@@ -444,7 +447,11 @@ mod tests {
         for i in 0..1000 {
             record.push(i as f64, i as f64);
         }
-        assert!(record.rise.stack.len() <= 502, "{}", record.rise.stack.len());
+        assert!(
+            record.rise.stack.len() <= 502,
+            "{}",
+            record.rise.stack.len()
+        );
         for i in 0..1000 {
             record.push(1000.0 + i as f64, 999.0 - i as f64);
         }
