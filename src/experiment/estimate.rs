@@ -290,7 +290,13 @@ impl Estimate {
 
     /// Why the estimate is over `limits`, or None when it is within them.
     pub fn refusal(&self, limits: &Limits) -> Option<String> {
-        let over = |value: f64, limit: f64| !(value <= limit);
+        // NaN is over every limit.
+        let over = |value: f64, limit: f64| {
+            !matches!(
+                value.partial_cmp(&limit),
+                Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+            )
+        };
         let mut reasons = vec![];
         if over(self.steps, limits.steps) {
             reasons.push(format!(
@@ -598,8 +604,10 @@ mod tests {
             ..Limits::DEFAULT
         };
         assert!(e.refusal(&lifted).is_none());
-        let mut nan = Estimate::default();
-        nan.steps = f64::NAN;
+        let nan = Estimate {
+            steps: f64::NAN,
+            ..Estimate::default()
+        };
         assert!(
             nan.refusal(&Limits::DEFAULT).is_some(),
             "NaN counts as over"

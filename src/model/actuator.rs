@@ -487,6 +487,6 @@ impl Actuator {
     /// stop request (every [`poll_interval`](Self::poll_interval) steps, the first
     /// included).
     pub fn poll_due(&self) -> bool {
-        self.steps % self.poll_interval() == 0
+        self.steps.is_multiple_of(self.poll_interval())
     }
 }

@@ -104,7 +104,7 @@ impl StepRecord {
     /// The segment from sample i − 1 to sample i (i = `count`).
     fn segment(&mut self, (t0, u0): (f64, f64), (t1, u1): (f64, f64)) {
         let flux = 0.5 * (u0 + u1) * (t1 - t0) * self.area;
-        let after_peak = self.count - 1 >= self.peak_index;
+        let after_peak = self.count > self.peak_index;
         if flux >= 0.0 {
             self.outflow += flux;
         } else if after_peak {
@@ -147,13 +147,16 @@ pub fn crossing(t0: f64, u0: f64, t1: f64, u1: f64, level: f64) -> f64 {
     t0 + (t1 - t0) * (level - u0) / (u1 - u0)
 }
 
+/// A rise candidate: its index, its sample and the sample after it.
+type Candidate = (usize, (f64, f64), Option<(f64, f64)>);
+
 /// The samples that may still be the last one below the puff level before the peak:
 /// the strict suffix minima of the samples since the last one below the current level
 /// (a later sample ≤ an earlier one makes it irrelevant), each with its successor.
 #[derive(Debug, Clone, Default)]
 struct RiseCandidates {
     /// (index, sample, next sample), values strictly increasing.
-    stack: Vec<(usize, (f64, f64), Option<(f64, f64)>)>,
+    stack: Vec<Candidate>,
     truncated: bool,
 }
 
