@@ -120,20 +120,10 @@ pub fn compute(
     }
     let mut gs = spec.g_um.clone();
     gs.sort_by(f64::total_cmp);
-    let mut variants = vec![Variant::Dynamic(1.0)];
-    variants.extend(
-        spec.sensitivity_damping_factors
-            .iter()
-            .filter(|k| **k != 1.0)
-            .map(|k| Variant::Dynamic(*k)),
-    );
-    if spec.instantaneous_limit {
-        variants.push(Variant::Instantaneous);
-    }
+    let variants = variants(spec);
     let jobs: Vec<(usize, f64)> = (0..variants.len())
         .flat_map(|v| gs.iter().map(move |g| (v, *g)))
         .collect();
-    ctx.progress.set_total(jobs.len() as u64);
     let found = par_map(ctx, &jobs, |&(v, g)| optimise(ctx, spec, g, variants[v]))?;
     let optima: Vec<Vec<Optimum>> = (0..variants.len())
         .map(|v| {
@@ -278,6 +268,22 @@ fn scale(ctx: &Context<'_>, spec_g_um: f64, variant: Variant) -> Result<Scale, S
     })
 }
 
+/// The damping variants of the study: the file's damping first, then the other
+/// sensitivity factors, then the instantaneous limit when asked for.
+pub(super) fn variants(spec: &OptimumScalingSpec) -> Vec<Variant> {
+    let mut variants = vec![Variant::Dynamic(1.0)];
+    variants.extend(
+        spec.sensitivity_damping_factors
+            .iter()
+            .filter(|k| **k != 1.0)
+            .map(|k| Variant::Dynamic(*k)),
+    );
+    if spec.instantaneous_limit {
+        variants.push(Variant::Instantaneous);
+    }
+    variants
+}
+
 /// Peak jet velocity at orifice radius `r` (m).
 fn objective(
     ctx: &Context<'_>,
@@ -319,7 +325,8 @@ fn objective(
     let tau = theory::puff_time_constant(&air, r, device.orifice.length, device.cavity_volume())?
         .unwrap_or(helmholtz_period);
     let max_time = settle + spec.puff_time_constants * tau.max(helmholtz_period);
-    Ok(puff_peak(&device, config, s.amplitude, settle, max_time)?.jet_max)
+    let stop = || ctx.cancelled();
+    Ok(puff_peak(&device, config, s.amplitude, settle, max_time, &stop)?.jet_max)
 }
 
 fn optimise(
