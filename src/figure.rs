@@ -93,6 +93,10 @@ pub struct Axis {
     /// Fixed `(min, max)`; `None` fits the data with a little padding.
     #[serde(default, deserialize_with = "nullable::range")]
     pub range: Option<(f64, f64)>,
+    /// Names of the categories at x = 0, 1, 2, …: the axis' only ticks (a bar chart
+    /// over parameters); empty for a numeric axis.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub categories: Vec<String>,
 }
 
 /// How a series is drawn.
@@ -108,6 +112,9 @@ pub enum SeriesStyle {
     Markers,
     /// Solid line with a marker on each point.
     LineMarkers,
+    /// Vertical bars from 0 to y, centred on x, [`Series::bar_width`] wide (a histogram's
+    /// counts, a set of indices).
+    Bars,
 }
 
 /// A named sequence of `[x, y]` points.
@@ -127,6 +134,10 @@ pub struct Series {
     /// the n-th series has the same colour in every panel.
     #[serde(default)]
     pub color: Option<usize>,
+    /// Width of each bar of a [`SeriesStyle::Bars`] series, in x units (None: 0.8 of the
+    /// smallest spacing of its x values).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bar_width: Option<f64>,
 }
 
 /// An annotation drawn over the data, each with its legend label.
@@ -290,7 +301,26 @@ impl Axis {
             label: label.into(),
             log: false,
             range: None,
+            categories: Vec::new(),
         }
+    }
+
+    /// A linear axis of named categories at 0, 1, 2, …, ranged to show them all.
+    pub fn categorical(label: impl Into<String>, names: Vec<String>) -> Self {
+        let n = names.len().max(1) as f64;
+        Self {
+            categories: names,
+            ..Self::linear(label).with_range(-0.6, n - 0.4)
+        }
+    }
+
+    /// The category name at `x` (within a quarter of its position), if any.
+    pub fn category_at(&self, x: f64) -> Option<&str> {
+        let i = x.round();
+        if (x - i).abs() > 0.25 || i < 0.0 {
+            return None;
+        }
+        self.categories.get(i as usize).map(String::as_str)
     }
 
     /// A base-10 logarithmic axis fitted to the (positive) data.
@@ -320,7 +350,36 @@ impl Series {
             points: points.into_iter().collect(),
             style,
             color: None,
+            bar_width: None,
         }
+    }
+
+    /// Bars of heights y centred on x, `width` wide (x units).
+    pub fn bars(
+        name: impl Into<String>,
+        points: impl IntoIterator<Item = [f64; 2]>,
+        width: f64,
+    ) -> Self {
+        Self {
+            bar_width: Some(width),
+            ..Self::new(name, points, SeriesStyle::Bars)
+        }
+    }
+
+    /// The width of this series' bars: its own, else 0.8 of the smallest spacing of its
+    /// finite x values (1 for a single bar).
+    pub fn effective_bar_width(&self) -> f64 {
+        if let Some(w) = self.bar_width.filter(|w| w.is_finite() && *w > 0.0) {
+            return w;
+        }
+        let mut xs: Vec<f64> = self.points.iter().map(|p| p[0]).filter(|x| x.is_finite()).collect();
+        xs.sort_by(f64::total_cmp);
+        let spacing = xs
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .filter(|d| *d > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        if spacing.is_finite() { 0.8 * spacing } else { 1.0 }
     }
 
     /// A solid line.

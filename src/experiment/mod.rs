@@ -180,7 +180,8 @@ fn simulates_gas(kind: StudyKind) -> Option<bool> {
         | StudyKind::StepResponse
         | StudyKind::HelmholtzThreshold
         | StudyKind::OptimumScaling
-        | StudyKind::FrequencyResponse => Some(true),
+        | StudyKind::FrequencyResponse
+        | StudyKind::Tolerance => Some(true),
     }
 }
 

@@ -20,6 +20,8 @@ const FAMILY: &str = "sans-serif";
 /// Grey of bands without a colour of their own.
 const BAND_GREY: [u8; 3] = [120, 120, 120];
 pub(super) const BAND_ALPHA: f64 = 0.18;
+/// Fill opacity of bars: overlapping bars of two series stay readable.
+pub(super) const BAR_ALPHA: f64 = 0.6;
 
 /// Pixel sizes of one panel's text and strokes, from the font scale.
 #[derive(Debug, Clone, Copy)]
@@ -128,7 +130,14 @@ fn x_values(panel: &Panel) -> Vec<f64> {
     let mut v: Vec<f64> = panel
         .series
         .iter()
-        .flat_map(|s| s.points.iter().map(|p| p[0]))
+        .flat_map(|s| {
+            // A bar's edges, not only its centre, must be inside the axis.
+            let half = match s.style {
+                SeriesStyle::Bars => 0.5 * s.effective_bar_width(),
+                _ => 0.0,
+            };
+            s.points.iter().flat_map(move |p| [p[0] - half, p[0] + half])
+        })
         .collect();
     for m in &panel.markers {
         match m {
@@ -151,6 +160,9 @@ fn y_values(panel: &Panel, x: &AxisScale) -> Vec<f64> {
         .filter(|p| visible(p[0]))
         .map(|p| p[1])
         .collect();
+    if panel.series.iter().any(|s| s.style == SeriesStyle::Bars) && !panel.y.log {
+        v.push(0.0); // bars stand on zero
+    }
     for m in &panel.markers {
         match m {
             Marker::HLine { y, .. } => v.push(*y),
@@ -521,6 +533,9 @@ fn draw_series<DB: DrawingBackend>(
         .iter()
         .map(|p| x.to_axis(p[0]).zip(y.to_axis(p[1])))
         .collect();
+    if s.style == SeriesStyle::Bars {
+        return draw_bars(c, s, color, covered);
+    }
     let line_style = color.stroke_width(sz.line);
     let mut visible = false;
     if s.style != SeriesStyle::Markers {
@@ -551,6 +566,49 @@ fn draw_series<DB: DrawingBackend>(
                 .map_err(err)?;
             let c = area.map_coordinate(p);
             covered.push((c.0, c.1, 1.0));
+        }
+    }
+    Ok(visible)
+}
+
+/// Draws a bar series: each bar from 0 (the axis bottom on a log axis) to y, clipped to
+/// the visible rectangle; returns whether any bar was visible.
+fn draw_bars<DB: DrawingBackend>(
+    c: &Canvas<'_, DB>,
+    s: &Series,
+    color: RGBColor,
+    covered: &mut Vec<(i32, i32, f64)>,
+) -> Result<bool, String> {
+    let (x, y) = (c.x, c.y);
+    let half = 0.5 * s.effective_bar_width();
+    let base = y.to_axis(0.0).unwrap_or(y.lo()).clamp(y.lo(), y.hi());
+    let mut visible = false;
+    for p in &s.points {
+        let (Some(a), Some(b), Some(top)) = (
+            x.to_axis(p[0] - half),
+            x.to_axis(p[0] + half),
+            y.to_axis(p[1]),
+        ) else {
+            continue;
+        };
+        let (a, b) = (a.max(x.lo()), b.min(x.hi()));
+        let top = top.clamp(y.lo(), y.hi());
+        if a >= b || top == base {
+            continue;
+        }
+        visible = true;
+        let corners = [(a, base), (b, top)];
+        c.area
+            .draw(&Rectangle::new(corners, color.mix(BAR_ALPHA).filled()))
+            .map_err(err)?;
+        c.area
+            .draw(&Rectangle::new(corners, color.stroke_width(c.sz.thin)))
+            .map_err(err)?;
+        let (p0, p1) = (c.px((a, top.max(base))), c.px((b, top.min(base))));
+        for gx in (p0.0..=p1.0).step_by(8) {
+            for gy in (p0.1..=p1.1).step_by(8) {
+                covered.push((gx, gy, 1.0));
+            }
         }
     }
     Ok(visible)

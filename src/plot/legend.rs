@@ -183,6 +183,17 @@ fn draw_swatch<DB: DrawingBackend>(
         Swatch::Series(SeriesStyle::LineMarkers) => plot
             .draw(&PathElement::new(vec![(x0, cy), (x1, cy)], line))
             .and_then(|()| plot.draw(&Circle::new((xm, cy), sz.point, e.color.filled()))),
+        Swatch::Series(SeriesStyle::Bars) => plot
+            .draw(&Rectangle::new(
+                [(x0 + half / 2, cy - half), (x1 - half / 2, cy + half)],
+                e.color.mix(super::draw::BAR_ALPHA).filled(),
+            ))
+            .and_then(|()| {
+                plot.draw(&Rectangle::new(
+                    [(x0 + half / 2, cy - half), (x1 - half / 2, cy + half)],
+                    e.color.stroke_width(sz.thin),
+                ))
+            }),
         Swatch::VLine => plot.draw(&DashedPathElement::new(
             vec![(xm, cy - half - 2), (xm, cy + half + 2)],
             dash,

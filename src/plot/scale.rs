@@ -22,23 +22,31 @@ pub(crate) struct AxisScale {
     lo: f64,
     hi: f64,
     log: bool,
+    /// Category names at 0, 1, 2, …: the only ticks when given.
+    categories: Vec<String>,
 }
 
 impl AxisScale {
     /// Fits the axis: its explicit range when usable, otherwise the finite (and, on a
     /// log axis, positive) `values` with 5 % padding. Always returns lo < hi.
     pub(crate) fn fit(axis: &Axis, values: impl IntoIterator<Item = f64>) -> Self {
+        let (lo, hi, log) = Self::fit_range(axis, values);
+        Self {
+            lo,
+            hi,
+            log,
+            categories: axis.categories.clone(),
+        }
+    }
+
+    fn fit_range(axis: &Axis, values: impl IntoIterator<Item = f64>) -> (f64, f64, bool) {
         let log = axis.log;
         let to_axis = |v: f64| axis_value(log, v);
         if let Some((a, b)) = axis.range
             && let (Some(ta), Some(tb)) = (to_axis(a), to_axis(b))
             && !is_degenerate(ta.min(tb), ta.max(tb))
         {
-            return Self {
-                lo: ta.min(tb),
-                hi: ta.max(tb),
-                log,
-            };
+            return (ta.min(tb), ta.max(tb), log);
         }
         let mut bounds: Option<(f64, f64)> = None;
         for t in values.into_iter().filter_map(to_axis) {
@@ -64,7 +72,7 @@ impl AxisScale {
                 (lo - pad, hi + pad)
             }
         };
-        Self { lo, hi, log }
+        (lo, hi, log)
     }
 
     /// Axis-space coordinate of a data value, `None` when it cannot be drawn.
@@ -88,6 +96,12 @@ impl AxisScale {
 
     /// Major ticks (at most about `max_ticks`) as (axis-space position, label).
     pub(crate) fn ticks(&self, max_ticks: usize) -> Vec<(f64, String)> {
+        if !self.categories.is_empty() {
+            return (self.categories.iter().enumerate())
+                .map(|(i, name)| (i as f64, name.clone()))
+                .filter(|(t, _)| self.contains(*t))
+                .collect();
+        }
         let values = self.tick_values(max_ticks.max(2)).0;
         let sci = use_scientific(&values);
         values
@@ -98,6 +112,9 @@ impl AxisScale {
 
     /// Minor tick positions in axis space.
     pub(crate) fn minor_ticks(&self, max_ticks: usize) -> Vec<f64> {
+        if !self.categories.is_empty() {
+            return vec![];
+        }
         self.tick_values(max_ticks.max(2))
             .1
             .into_iter()
@@ -463,6 +480,7 @@ mod tests {
             lo: 0.25,
             hi: 0.75,
             log: false,
+            categories: vec![],
         }
         .ticks(6)
         .into_iter()
@@ -471,6 +489,19 @@ mod tests {
         assert_eq!(labels, ["0.3", "0.4", "0.5", "0.6", "0.7"]);
         let (major, _) = linear_ticks(-1.0, 1.0, 5);
         assert_eq!(major, [-1.0, -0.5, 0.0, 0.5, 1.0]);
+    }
+
+    #[test]
+    fn a_categorical_axis_ticks_its_names_only() {
+        let names = vec!["R_o".to_string(), "t_d".to_string(), "H".to_string()];
+        let s = fit(Axis::categorical("parameter", names), &[0.0, 2.0]);
+        let ticks = s.ticks(8);
+        assert_eq!(
+            ticks,
+            [(0.0, "R_o".into()), (1.0, "t_d".into()), (2.0, "H".into())]
+        );
+        assert!(s.minor_ticks(8).is_empty());
+        assert!((s.lo + 0.6).abs() < 1e-12 && (s.hi - 2.6).abs() < 1e-12);
     }
 
     #[test]

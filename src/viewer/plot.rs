@@ -8,7 +8,8 @@
 use crate::figure::{Axis, Figure, MARKER_COLOR, Marker, Panel, SeriesStyle, palette_color};
 use egui::{Color32, Role, Ui, WidgetInfo};
 use egui_plot::{
-    GridInput, GridMark, HLine, Legend, Line, LineStyle, MarkerShape, Plot, Points, Span, VLine,
+    Bar, BarChart, GridInput, GridMark, HLine, Legend, Line, LineStyle, MarkerShape, Plot, Points,
+    Span, VLine,
 };
 
 fn color(rgb: [u8; 3]) -> Color32 {
@@ -107,6 +108,19 @@ fn log_tick(mark: GridMark) -> String {
     }
 }
 
+/// Grid marks of a categorical axis: one per category inside the view.
+fn category_grid(input: GridInput, categories: usize) -> Vec<GridMark> {
+    let (lo, hi) = input.bounds;
+    (0..categories)
+        .map(|i| i as f64)
+        .filter(|&v| v >= lo && v <= hi)
+        .map(|value| GridMark {
+            value,
+            step_size: 1.0,
+        })
+        .collect()
+}
+
 /// Draws every panel of `fig` on its grid in the space available.
 pub fn figure_ui(ui: &mut Ui, fig: &Figure, id_salt: &str) {
     let (rows, cols) = fig.effective_layout();
@@ -200,6 +214,12 @@ fn panel_plot<'a>(panel: &Panel, id: &str, width: f32, height: f32) -> Plot<'a> 
             .x_grid_spacer(log_grid)
             .x_axis_formatter(|m, _| log_tick(m));
     }
+    if !x_axis.categories.is_empty() {
+        let (n, names) = (x_axis.categories.len(), x_axis.clone());
+        plot = plot
+            .x_grid_spacer(move |input| category_grid(input, n))
+            .x_axis_formatter(move |m, _| names.category_at(m.value).unwrap_or("").to_string());
+    }
     if y_axis.log {
         plot = plot
             .y_grid_spacer(log_grid)
@@ -228,6 +248,16 @@ fn show_series(plot_ui: &mut egui_plot::PlotUi<'_>, panel: &Panel) {
             .map(|&[x, y]| Some([to_plot(&panel.x, x)?, to_plot(&panel.y, y)?]))
             .collect();
         let name = series.name.clone();
+        if series.style == SeriesStyle::Bars {
+            let width = series.effective_bar_width();
+            let bars = pts
+                .iter()
+                .flatten()
+                .map(|&[x, y]| Bar::new(x, y).width(width).fill(c.gamma_multiply(0.6)))
+                .collect();
+            plot_ui.bar_chart(BarChart::new(name, bars).color(c));
+            continue;
+        }
         let line = matches!(
             series.style,
             SeriesStyle::Line | SeriesStyle::Dashed | SeriesStyle::LineMarkers

@@ -31,6 +31,7 @@ pub mod pzt_sizing;
 pub mod range;
 pub mod resonance;
 pub mod step_response;
+pub mod tolerance;
 
 pub use crossing::{CrossingParameter, CrossingSpec, IncompressibleModel};
 pub use demands::{DemandsSpec, MarkedOrifice};
@@ -49,3 +50,4 @@ pub use pzt_sizing::{DeflectionMetric, DriveConstraint, PztSizingSpec, SizingSea
 pub use range::RangeSpec;
 pub use resonance::ResonanceSpec;
 pub use step_response::StepResponseSpec;
+pub use tolerance::ToleranceSpec;

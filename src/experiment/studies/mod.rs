@@ -22,6 +22,7 @@ pub mod optimum_scaling;
 pub mod pzt_sizing;
 pub mod resonance;
 pub mod step_response;
+pub mod tolerance;
 
 use crate::experiment::spec::{ExperimentFile, StudyKind};
 use crate::experiment::{Context, StudyError, StudyOutput};
@@ -164,5 +165,6 @@ pub fn run_kind(ctx: &Context<'_>) -> Result<StudyOutput, StudyError> {
         StudyKind::FrequencyResponse => run::<frequency_response::FrequencyResponse>(ctx),
         StudyKind::Demands => run::<demands::Demands>(ctx),
         StudyKind::Design => design::run(ctx),
+        StudyKind::Tolerance => run::<tolerance::Tolerance>(ctx),
     }
 }

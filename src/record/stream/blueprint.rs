@@ -34,7 +34,7 @@ impl Recorder {
 /// A study's tab: the figure on top and largest, the representative run below, text
 /// last.
 fn study_tab(l: &StudyLayout) -> ContainerLike {
-    let figure: Vec<ContainerLike> = l
+    let mut figure: Vec<ContainerLike> = l
         .panels
         .iter()
         .map(|(title, origin, _)| {
@@ -43,6 +43,11 @@ fn study_tab(l: &StudyLayout) -> ContainerLike {
                 .into()
         })
         .collect();
+    figure.extend(l.bar_charts.iter().map(|(title, path)| {
+        BarChartView::new(title.clone())
+            .with_origin(path.as_str())
+            .into()
+    }));
     let plots = if l.simulation { run_views(l) } else { vec![] };
     let mut texts: Vec<ContainerLike> = vec![
         TextDocumentView::new(format!("{}: headline numbers", l.id))

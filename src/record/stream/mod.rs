@@ -11,6 +11,7 @@
 //! | `<study>/headline_numbers` | paper vs reproduced, tolerance, verdict (Markdown table) | static |
 //! | `<study>/<panel>/<series>` | each series of each figure panel | `time` (s) for a time axis, else a sequence timeline named after the swept parameter |
 //! | `<study>/<panel>/ref_<label>` | the panel's reference marks (paper value, experiment band, zero line) | as the panel |
+//! | `<study>/<panel>/<series>` of bars | a histogram or a set of indices as a bar chart over x | static |
 //! | `<study>/simulation/<signal>` | Ū, P_c − P_a, w(0), w̄, V of the representative run | `time` (s) |
 //! | `<study>/simulation/diaphragm_profile`, `.../orifice_profile` | w(r) and u₁(r) as bar charts over r | `time` (s) |
 //!
@@ -118,6 +119,8 @@ struct StudyLayout {
     title: String,
     /// (view title, origin entity path, timeline).
     panels: Vec<(String, String, String)>,
+    /// Bar series of the figures: (view title, entity path).
+    bar_charts: Vec<(String, String)>,
     simulation: bool,
     orifice: bool,
 }

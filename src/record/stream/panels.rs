@@ -8,7 +8,7 @@ use super::{
 use crate::figure::{Figure, MARKER_COLOR, Marker, Panel, SeriesStyle, palette_color};
 use crate::record::names::{SweepTimeline, slug, split_unit, time_axis_scale};
 use rerun::components::MarkerShape;
-use rerun::{Color, Scalars, SeriesLines, SeriesPoints, TimeColumn};
+use rerun::{BarChart, Color, Scalars, SeriesLines, SeriesPoints, TimeColumn};
 use std::collections::HashSet;
 
 /// How a series is drawn in rerun: lines of a width, or points of a shape and size.
@@ -62,29 +62,65 @@ impl Recorder {
             // Titles are cut to the view's width: the timeline to pick goes first.
             let (title, timeline) = match &axis {
                 PanelAxis::Sweep(t) => (format!("[timeline: {}] {what}", t.name), t.name.clone()),
-                PanelAxis::Time(_) => (what, TIME_TIMELINE.to_string()),
+                PanelAxis::Time(_) => (what.clone(), TIME_TIMELINE.to_string()),
             };
-            layout
-                .panels
-                .push((format!("{}: {title}", layout.id), origin.clone(), timeline));
-            self.record_panel(&origin, panel, &axis, counts)?;
+            let bars = self.record_panel(&origin, panel, &axis, counts)?;
+            // A panel of bars alone is a bar chart; its marks have no view to show on.
+            if bars.len() < panel.series.len() {
+                layout
+                    .panels
+                    .push((format!("{}: {title}", layout.id), origin.clone(), timeline));
+            }
+            for (bar_title, path) in bars {
+                let view = format!("{}: {what}: {bar_title}", layout.id);
+                layout.bar_charts.push((view, path));
+            }
         }
         Ok(())
     }
 
+    /// Logs a panel; returns its bar series' (legend, entity path), logged as bar charts.
     fn record_panel(
         &self,
         origin: &str,
         panel: &Panel,
         axis: &PanelAxis,
         counts: &mut RecordCounts,
-    ) -> Result<(), RecordError> {
+    ) -> Result<Vec<(String, String)>, RecordError> {
         let mut unique = Unique::default();
-        self.record_series(origin, panel, axis, &mut unique, counts)?;
-        self.record_marks(origin, panel, axis, &mut unique, counts)
+        let bars = self.record_series(origin, panel, axis, &mut unique, counts)?;
+        if bars.len() < panel.series.len() {
+            self.record_marks(origin, panel, axis, &mut unique, counts)?;
+        }
+        Ok(bars)
     }
 
-    /// Every series of a panel, named by its legend (the y label when it has none).
+    /// A bar series as one static bar chart over its x values.
+    fn log_bars(
+        &self,
+        path: &str,
+        series: &crate::figure::Series,
+        color: Color,
+        counts: &mut RecordCounts,
+    ) -> Result<(), RecordError> {
+        let finite: Vec<[f64; 2]> = (series.points.iter().copied())
+            .filter(|[x, y]| x.is_finite() && y.is_finite())
+            .collect();
+        let width = series.effective_bar_width() as f32;
+        self.rec.log_static(
+            path,
+            &BarChart::new(finite.iter().map(|p| p[1]).collect::<Vec<f64>>())
+                .with_abscissa(finite.iter().map(|p| p[0]).collect::<Vec<f64>>())
+                .with_widths(vec![width; finite.len()])
+                .with_color(color),
+        )?;
+        counts.series += 1;
+        counts.scalars += finite.len();
+        Ok(())
+    }
+
+    /// Every series of a panel, named by its legend (the y label when it has none); bar
+    /// series as bar charts, returned as (legend, path).
     fn record_series(
         &self,
         origin: &str,
@@ -92,7 +128,8 @@ impl Recorder {
         axis: &PanelAxis,
         unique: &mut Unique,
         counts: &mut RecordCounts,
-    ) -> Result<(), RecordError> {
+    ) -> Result<Vec<(String, String)>, RecordError> {
+        let mut bars = vec![];
         let (y_name, y_unit) = split_unit(&panel.y.label);
         for (si, series) in panel.series.iter().enumerate() {
             let label = if series.name.trim().is_empty() {
@@ -102,6 +139,11 @@ impl Recorder {
             };
             let path = format!("{origin}/{}", unique.name(slug(&label)));
             let color = rgb(palette_color(panel.series_color_index(si)));
+            if series.style == SeriesStyle::Bars {
+                self.log_bars(&path, series, color, counts)?;
+                bars.push((label, path));
+                continue;
+            }
             let display = match y_unit {
                 Some(u) if !label.contains(u) => format!("{label} [{y_name}, {u}]"),
                 _ => label,
@@ -114,7 +156,7 @@ impl Recorder {
             let points = series.points.iter().copied();
             self.log_series(&path, axis, (display, color, style), points, counts)?;
         }
-        Ok(())
+        Ok(bars)
     }
 
     /// The panel's reference marks: horizontal lines across the data's x extent,
