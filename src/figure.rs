@@ -372,14 +372,23 @@ impl Series {
         if let Some(w) = self.bar_width.filter(|w| w.is_finite() && *w > 0.0) {
             return w;
         }
-        let mut xs: Vec<f64> = self.points.iter().map(|p| p[0]).filter(|x| x.is_finite()).collect();
+        let mut xs: Vec<f64> = self
+            .points
+            .iter()
+            .map(|p| p[0])
+            .filter(|x| x.is_finite())
+            .collect();
         xs.sort_by(f64::total_cmp);
         let spacing = xs
             .windows(2)
             .map(|w| w[1] - w[0])
             .filter(|d| *d > 0.0)
             .fold(f64::INFINITY, f64::min);
-        if spacing.is_finite() { 0.8 * spacing } else { 1.0 }
+        if spacing.is_finite() {
+            0.8 * spacing
+        } else {
+            1.0
+        }
     }
 
     /// A solid line.

@@ -142,7 +142,7 @@ impl Context<'_> {
         dt: Option<f64>,
     ) -> Vec<String> {
         let f = &self.experiment.file;
-        let Some(gas) = simulates_gas(f.kind) else {
+        let Some(gas) = simulates_gas(f) else {
             return vec![];
         };
         let conditions = Conditions {
@@ -171,8 +171,8 @@ impl Context<'_> {
 
 /// Whether a kind simulates the cavity gas and orifice (`Some(true)`), the plate
 /// alone (`Some(false)`), or no device at all (`None`): which regime checks apply.
-fn simulates_gas(kind: StudyKind) -> Option<bool> {
-    match kind {
+fn simulates_gas(f: &spec::ExperimentFile) -> Option<bool> {
+    match f.kind {
         StudyKind::Resonance | StudyKind::PztSizing => Some(false),
         // A design study chooses the sizes: its file's device is only a starting point.
         StudyKind::Demands | StudyKind::Design => None,
@@ -180,8 +180,12 @@ fn simulates_gas(kind: StudyKind) -> Option<bool> {
         | StudyKind::StepResponse
         | StudyKind::HelmholtzThreshold
         | StudyKind::OptimumScaling
-        | StudyKind::FrequencyResponse
-        | StudyKind::Tolerance => Some(true),
+        | StudyKind::FrequencyResponse => Some(true),
+        // A tolerance study of a design's optimum does not run the file's device.
+        StudyKind::Tolerance => match &f.tolerance {
+            Some(t) if t.design_file.is_some() => None,
+            _ => Some(true),
+        },
     }
 }
 

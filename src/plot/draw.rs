@@ -136,7 +136,9 @@ fn x_values(panel: &Panel) -> Vec<f64> {
                 SeriesStyle::Bars => 0.5 * s.effective_bar_width(),
                 _ => 0.0,
             };
-            s.points.iter().flat_map(move |p| [p[0] - half, p[0] + half])
+            s.points
+                .iter()
+                .flat_map(move |p| [p[0] - half, p[0] + half])
         })
         .collect();
     for m in &panel.markers {

@@ -146,7 +146,9 @@ pub fn compute(ctx: &Context<'_>, spec: &ToleranceSpec) -> Result<ToleranceResul
     };
     let ranking = ranking(&plan, &samples, &yields, indices.as_ref());
     let target = match &spec.target {
-        Some(t) => Some(search(ctx, spec, t, &plan, &nominal, &unit, &yields, &ranking)?),
+        Some(t) => Some(search(
+            ctx, spec, t, &plan, &nominal, &unit, &yields, &ranking,
+        )?),
         None => None,
     };
     Ok(ToleranceResult {
@@ -276,27 +278,32 @@ pub struct MetricStats {
 impl ToleranceResult {
     /// The statistics of `metric` (None without any value).
     pub fn metric_stats(&self, metric: MetricKey) -> Option<MetricStats> {
-        let mut v = self.metric_values(metric);
-        if v.is_empty() {
-            return None;
-        }
-        v.sort_by(f64::total_cmp);
+        let v = self.sorted_values(metric)?;
         let n = v.len() as f64;
         let mean = v.iter().sum::<f64>() / n;
         let ss: f64 = v.iter().map(|x| (x - mean).powi(2)).sum();
-        let sd = if v.len() > 1 { (ss / (n - 1.0)).sqrt() } else { 0.0 };
-        let quantile = |p: f64| {
-            let h = p * (n - 1.0);
-            let (i, frac) = (h.floor() as usize, h - h.floor());
-            let next = v[(i + 1).min(v.len() - 1)];
-            v[i] + frac * (next - v[i])
+        let sd = if v.len() > 1 {
+            (ss / (n - 1.0)).sqrt()
+        } else {
+            0.0
         };
         Some(MetricStats {
             count: v.len(),
             mean,
             sd,
-            central_95: (quantile(0.025), quantile(0.975)),
+            central_95: (quantile(&v, 0.025), quantile(&v, 0.975)),
         })
+    }
+
+    /// The `p` quantile of `metric` over the yield sample, file unit (None without values).
+    pub fn metric_quantile(&self, metric: MetricKey, p: f64) -> Option<f64> {
+        self.sorted_values(metric).map(|v| quantile(&v, p))
+    }
+
+    fn sorted_values(&self, metric: MetricKey) -> Option<Vec<f64>> {
+        let mut v = self.metric_values(metric);
+        v.sort_by(f64::total_cmp);
+        (!v.is_empty()).then_some(v)
     }
 
     /// The nominal's value of `metric` in the file's unit.
@@ -306,4 +313,13 @@ impl ToleranceResult {
             .value(&self.nominal_metrics)
             .map(|v| v / metric.to_si())
     }
+}
+
+/// The `p` quantile of the sorted, non-empty `v`, interpolating linearly between order
+/// statistics (Hyndman & Fan's type 7, as R and NumPy by default).
+fn quantile(v: &[f64], p: f64) -> f64 {
+    let h = p.clamp(0.0, 1.0) * (v.len() - 1) as f64;
+    let (i, frac) = (h.floor() as usize, h - h.floor());
+    let next = v[(i + 1).min(v.len() - 1)];
+    v[i] + frac * (next - v[i])
 }

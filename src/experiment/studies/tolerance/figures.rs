@@ -10,7 +10,9 @@
 //!   panel for the pass/fail indicator and one per metric (with `[tolerance.indices]`).
 
 use super::ToleranceResult;
-use super::labels::{metric_label, metric_symbol, parameter_label, parameter_symbol, requirement_symbol};
+use super::labels::{
+    metric_label, metric_symbol, parameter_label, parameter_symbol, requirement_symbol,
+};
 use crate::experiment::spec::tolerance::MetricKey;
 use crate::experiment::spec::{ExperimentFile, ToleranceSpec};
 use crate::experiment::studies::common::sig;
@@ -75,7 +77,11 @@ fn bound_markers(r: &ToleranceResult, metric: MetricKey) -> Vec<Marker> {
             Bound::Within(a, b) => vec![a, b],
         };
         for (i, x) in ends.into_iter().enumerate() {
-            let label = if i == 0 { req.label.clone() } else { String::new() };
+            let label = if i == 0 {
+                req.label.clone()
+            } else {
+                String::new()
+            };
             marks.push(Marker::vline(x / s, label).with_color(FAIL));
         }
     }
@@ -126,12 +132,23 @@ fn whiskers(name: &str, xs: &[f64], intervals: &[(f64, f64)], color: usize) -> S
 
 fn yields(file: &ExperimentFile, r: &ToleranceResult) -> Figure {
     let y = &r.yields;
-    let mut names: Vec<String> = r.requirements.iter().map(|q| requirement_symbol(q).to_string()).collect();
+    let mut names: Vec<String> = r
+        .requirements
+        .iter()
+        .map(|q| requirement_symbol(q).to_string())
+        .collect();
     names.push("all".into());
     let estimates: Vec<_> = y.per_requirement.iter().chain([&y.all]).collect();
     let xs: Vec<f64> = (0..estimates.len()).map(|i| i as f64).collect();
-    let bars: Vec<[f64; 2]> = xs.iter().zip(&estimates).map(|(&x, e)| [x, e.value()]).collect();
-    let intervals: Vec<(f64, f64)> = estimates.iter().map(|e| (e.wilson.lower, e.wilson.upper)).collect();
+    let bars: Vec<[f64; 2]> = xs
+        .iter()
+        .zip(&estimates)
+        .map(|(&x, e)| [x, e.value()])
+        .collect();
+    let intervals: Vec<(f64, f64)> = estimates
+        .iter()
+        .map(|e| (e.wilson.lower, e.wilson.upper))
+        .collect();
     let level = sig(100.0 * r.level, 3);
     let bar_panel = Panel::new(
         format!("yield of {} devices", r.samples.len()),
@@ -139,12 +156,25 @@ fn yields(file: &ExperimentFile, r: &ToleranceResult) -> Figure {
         Axis::linear("yield").with_range(0.0, 1.05),
     )
     .with_series(Series::bars("yield", bars, 0.6).with_color(PASS))
-    .with_series(whiskers(&format!("Wilson {level} % interval"), &xs, &intervals, MODEL_FAILED));
+    .with_series(whiskers(
+        &format!("Wilson {level} % interval"),
+        &xs,
+        &intervals,
+        MODEL_FAILED,
+    ));
     let mut panels = vec![bar_panel];
     if let Some(t) = &r.target {
         let p = &r.parameters[t.parameter];
-        let points: Vec<[f64; 2]> = t.evaluations.iter().map(|e| [e.scale, e.estimate.value()]).collect();
-        let ranges: Vec<(f64, f64)> = t.evaluations.iter().map(|e| (e.estimate.wilson.lower, e.estimate.wilson.upper)).collect();
+        let points: Vec<[f64; 2]> = t
+            .evaluations
+            .iter()
+            .map(|e| [e.scale, e.estimate.value()])
+            .collect();
+        let ranges: Vec<(f64, f64)> = t
+            .evaluations
+            .iter()
+            .map(|e| (e.estimate.wilson.lower, e.estimate.wilson.upper))
+            .collect();
         let scales: Vec<f64> = t.evaluations.iter().map(|e| e.scale).collect();
         let panel = Panel::new(
             format!("tightening {}", p.key),
@@ -152,18 +182,30 @@ fn yields(file: &ExperimentFile, r: &ToleranceResult) -> Figure {
             Axis::linear("yield of every requirement"),
         )
         .with_series(Series::line_markers("yield (same unit sample)", points).with_color(0))
-        .with_series(whiskers(&format!("Wilson {level} % interval"), &scales, &ranges, MODEL_FAILED))
-        .with_marker(Marker::hline(t.target, format!("target {}", sig(t.target, 3))).with_color(FAIL));
+        .with_series(whiskers(
+            &format!("Wilson {level} % interval"),
+            &scales,
+            &ranges,
+            MODEL_FAILED,
+        ))
+        .with_marker(
+            Marker::hline(t.target, format!("target {}", sig(t.target, 3))).with_color(FAIL),
+        );
         let panel = match t.outcome {
-            super::search::TargetOutcome::Reached { scale, .. } => {
-                panel.with_marker(Marker::vline(scale, format!("reached at {}", sig(scale, 3))))
-            }
+            super::search::TargetOutcome::Reached { scale, .. } => panel.with_marker(
+                Marker::vline(scale, format!("reached at {}", sig(scale, 3))),
+            ),
             _ => panel,
         };
         panels.push(panel);
     }
     let n = panels.len();
-    Figure::grid(format!("{}.yield", file.id), format!("{}: yield", file.title), (1, n), panels)
+    Figure::grid(
+        format!("{}.yield", file.id),
+        format!("{}: yield", file.title),
+        (1, n),
+        panels,
+    )
 }
 
 fn scatter(file: &ExperimentFile, r: &ToleranceResult) -> Figure {
@@ -175,17 +217,28 @@ fn scatter(file: &ExperimentFile, r: &ToleranceResult) -> Figure {
     let y_metric = r
         .yields
         .most_failing
-        .or(if r.requirements.is_empty() { None } else { Some(0) })
+        .or(if r.requirements.is_empty() {
+            None
+        } else {
+            Some(0)
+        })
         .map(|q| r.requirements[q].metric)
         .unwrap_or(r.metrics[0]);
     let (y_label, y_nominal) = match j {
         Some(j) => {
             let pj = &r.parameters[j];
-            (parameter_label(key_parameter(r, j), pj.unit), pj.nominal / pj.to_si)
+            (
+                parameter_label(key_parameter(r, j), pj.unit),
+                pj.nominal / pj.to_si,
+            )
         }
         None => (
             metric_label(y_metric),
-            y_metric.metric().value(&r.nominal_metrics).unwrap_or(f64::NAN) / y_metric.to_si(),
+            y_metric
+                .metric()
+                .value(&r.nominal_metrics)
+                .unwrap_or(f64::NAN)
+                / y_metric.to_si(),
         ),
     };
     let mut groups: [Vec<[f64; 2]>; 3] = Default::default();
@@ -212,11 +265,16 @@ fn scatter(file: &ExperimentFile, r: &ToleranceResult) -> Figure {
         Axis::linear(parameter_label(key_parameter(r, i), pi.unit)),
         Axis::linear(y_label),
     )
-    .with_series(Series::markers(format!("meets every requirement ({})", pass.len()), pass).with_color(PASS))
-    .with_series(Series::markers(format!("fails one or more ({})", fail.len()), fail).with_color(FAIL));
+    .with_series(
+        Series::markers(format!("meets every requirement ({})", pass.len()), pass).with_color(PASS),
+    )
+    .with_series(
+        Series::markers(format!("fails one or more ({})", fail.len()), fail).with_color(FAIL),
+    );
     if !failed.is_empty() {
         panel = panel.with_series(
-            Series::markers(format!("model failed ({})", failed.len()), failed).with_color(MODEL_FAILED),
+            Series::markers(format!("model failed ({})", failed.len()), failed)
+                .with_color(MODEL_FAILED),
         );
     }
     let panel = panel.with_marker(Marker::point(pi.nominal / pi.to_si, y_nominal, "nominal"));
@@ -239,9 +297,20 @@ fn index_panel(title: String, names: &[String], s: &SobolIndices, level: &str) -
     let bars = |xs: &[f64], e: &[IndexEstimate]| -> Vec<[f64; 2]> {
         xs.iter().zip(e).map(|(&x, e)| [x, e.value]).collect()
     };
-    let ci = |e: &[IndexEstimate]| -> Vec<(f64, f64)> { e.iter().map(|e| (e.lower, e.upper)).collect() };
-    let low = s.first_order.iter().chain(&s.total).map(|e| e.lower).fold(0.0, f64::min);
-    let high = s.first_order.iter().chain(&s.total).map(|e| e.upper).fold(1.0, f64::max);
+    let ci =
+        |e: &[IndexEstimate]| -> Vec<(f64, f64)> { e.iter().map(|e| (e.lower, e.upper)).collect() };
+    let low = s
+        .first_order
+        .iter()
+        .chain(&s.total)
+        .map(|e| e.lower)
+        .fold(0.0, f64::min);
+    let high = s
+        .first_order
+        .iter()
+        .chain(&s.total)
+        .map(|e| e.upper)
+        .fold(1.0, f64::max);
     Panel::new(
         title,
         Axis::categorical("parameter", names.to_vec()),
@@ -249,7 +318,12 @@ fn index_panel(title: String, names: &[String], s: &SobolIndices, level: &str) -
     )
     .with_series(Series::bars("first order S_i", bars(&x1, &s.first_order), 0.34).with_color(0))
     .with_series(Series::bars("total S_Ti", bars(&xt, &s.total), 0.34).with_color(FAIL))
-    .with_series(whiskers(&format!("bootstrap {level} % intervals"), &x1, &ci(&s.first_order), MODEL_FAILED))
+    .with_series(whiskers(
+        &format!("bootstrap {level} % intervals"),
+        &x1,
+        &ci(&s.first_order),
+        MODEL_FAILED,
+    ))
     .with_series(whiskers("", &xt, &ci(&s.total), MODEL_FAILED))
 }
 
@@ -261,7 +335,12 @@ fn indices(file: &ExperimentFile, r: &ToleranceResult) -> Option<Figure> {
     let level = sig(100.0 * r.level, 3);
     let mut panels = vec![];
     if let Ok(s) = &ix.pass {
-        panels.push(index_panel("pass/fail of every requirement".into(), &names, s, &level));
+        panels.push(index_panel(
+            "pass/fail of every requirement".into(),
+            &names,
+            s,
+            &level,
+        ));
     }
     for m in &ix.metrics {
         if let Ok(s) = &m.indices {

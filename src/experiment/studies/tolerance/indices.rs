@@ -80,9 +80,17 @@ pub fn indices(
 ) -> Result<IndicesResult, StudyError> {
     let d = plan.keys.len();
     let analysis = |e: crate::uq::UqError| ctx.analysis_error(e.to_string());
-    let design = SaltelliDesign::new(spec.method, settings.base_samples, d, spec.seed.wrapping_add(1))
+    let design = SaltelliDesign::new(
+        spec.method,
+        settings.base_samples,
+        d,
+        spec.seed.wrapping_add(1),
+    )
+    .map_err(analysis)?;
+    let values = design
+        .runs()
+        .to_parameters(&plan.distributions)
         .map_err(analysis)?;
-    let values = design.runs().to_parameters(&plan.distributions).map_err(analysis)?;
     let outcomes = plan.evaluate(ctx, nominal, &values)?;
     let bootstrap = Bootstrap {
         resamples: settings.bootstrap_resamples,
@@ -102,7 +110,11 @@ pub fn indices(
         .collect();
     let indicator: Vec<Option<f64>> = outcomes
         .iter()
-        .map(|o| Some(f64::from(u8::from(o.as_ref().is_ok_and(|m| plan.passes(m))))))
+        .map(|o| {
+            Some(f64::from(u8::from(
+                o.as_ref().is_ok_and(|m| plan.passes(m)),
+            )))
+        })
         .collect();
     Ok(IndicesResult {
         base_samples: settings.base_samples,
@@ -150,7 +162,10 @@ pub fn ranking(
             RankingMeasure::TotalIndex,
             s.total.iter().map(|e| e.value).collect(),
         ),
-        None => (RankingMeasure::Correlation, correlations(plan, samples, target)),
+        None => (
+            RankingMeasure::Correlation,
+            correlations(plan, samples, target),
+        ),
     };
     let mut order: Vec<usize> = (0..scores.len()).collect();
     order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
@@ -173,7 +188,8 @@ fn correlations(plan: &Plan, samples: &[SampleRecord], target: Option<MetricKey>
                 (Some(k), Ok(m)) => k.metric().value(m),
                 (Some(_), Err(_)) => None,
             };
-            y.filter(|y| y.is_finite()).map(|y| (s.inputs.as_slice(), y))
+            y.filter(|y| y.is_finite())
+                .map(|y| (s.inputs.as_slice(), y))
         })
         .collect();
     let ys: Vec<f64> = pairs.iter().map(|p| p.1).collect();

@@ -17,6 +17,8 @@
 //! `run.duration / run.dt` steps (none when no metric needs the puff).
 
 mod compute;
+// `estimate.rs` (the work estimate of issue 12) is wired as `mod estimate;` with the
+// `bounded` branch, which brings `experiment::estimate`.
 mod figures;
 mod indices;
 mod labels;
@@ -26,7 +28,9 @@ mod quantities;
 mod report;
 mod search;
 
-pub use compute::{MetricStats, ParameterSummary, SampleRecord, ToleranceResult, YieldEstimate, Yields};
+pub use compute::{
+    MetricStats, ParameterSummary, SampleRecord, ToleranceResult, YieldEstimate, Yields,
+};
 pub use indices::{IndicesResult, MetricIndices, Ranking, RankingMeasure};
 pub use nominal::{Nominal, NominalSource, design_nominal};
 pub use search::{TargetEvaluation, TargetOutcome, TargetSearch};

@@ -52,9 +52,8 @@ pub fn nominal(ctx: &Context<'_>, spec: &ToleranceSpec) -> Result<Nominal, Study
     };
     let folder = ctx.experiment.path.parent().unwrap_or(Path::new("."));
     let path = folder.join(name);
-    let design = load(&path).map_err(|e| {
-        ctx.analysis_error(format!("tolerance.design_file = {name:?}: {e}"))
-    })?;
+    let design = load(&path)
+        .map_err(|e| ctx.analysis_error(format!("tolerance.design_file = {name:?}: {e}")))?;
     let (device, run) = design_nominal(&design)?;
     Ok(Nominal {
         device,
@@ -109,8 +108,8 @@ pub fn design_nominal(design: &Experiment) -> Result<(Device, StepRun), StudyErr
 fn device_nominal(ctx: &Context<'_>, spec: &ToleranceSpec) -> Result<Nominal, StudyError> {
     let f = &ctx.experiment.file;
     let device = ctx.device()?;
-    let (shortest, puff) = time_scales(&device, f.grid.diaphragm_nodes)
-        .map_err(|e| ctx.model_error(e))?;
+    let (shortest, puff) =
+        time_scales(&device, f.grid.diaphragm_nodes).map_err(|e| ctx.model_error(e))?;
     let dt = f
         .grid
         .dt_us

@@ -6,10 +6,10 @@ use super::nominal::Nominal;
 use crate::analysis::device_metrics::DeviceMetrics;
 use crate::error::ModelError;
 use crate::experiment::problem::{line_col, locate};
+use crate::experiment::spec::ToleranceSpec;
 use crate::experiment::spec::tolerance::{
     MetricKey, ParameterKey, ParameterToleranceSpec, RequirementEntry, distribution_problem,
 };
-use crate::experiment::spec::ToleranceSpec;
 use crate::experiment::{Context, StudyError};
 use crate::uq::UqError;
 use crate::uq::distribution::Distribution;
@@ -40,7 +40,11 @@ pub struct Plan {
 impl Plan {
     /// The plan of `spec` about `nominal`; a tolerance the engine refuses is an error at
     /// its key in the file (with its line, for a nominal known only now).
-    pub fn new(ctx: &Context<'_>, spec: &ToleranceSpec, nominal: &Nominal) -> Result<Plan, StudyError> {
+    pub fn new(
+        ctx: &Context<'_>,
+        spec: &ToleranceSpec,
+        nominal: &Nominal,
+    ) -> Result<Plan, StudyError> {
         let entries = spec.parameters.entries();
         let mut distributions = vec![];
         for (k, t) in &entries {
@@ -48,8 +52,14 @@ impl Plan {
             match k.parameter.distribution(&nominal.device, &tolerance) {
                 Ok(d) => distributions.push(d),
                 Err(_) => {
-                    let message = distribution_problem(&nominal.device, k, t).err().unwrap_or_default();
-                    return Err(located(ctx, &format!("tolerance.parameters.{}", k.key), &message));
+                    let message = distribution_problem(&nominal.device, k, t)
+                        .err()
+                        .unwrap_or_default();
+                    return Err(located(
+                        ctx,
+                        &format!("tolerance.parameters.{}", k.key),
+                        &message,
+                    ));
                 }
             }
         }
@@ -86,10 +96,16 @@ impl Plan {
         let (k, t) = (&self.keys[j], &self.tolerances[j]);
         let x = k.parameter.get(&nominal.device);
         let mut spec = *t;
-        for v in [&mut spec.sigma, &mut spec.relative_sigma, &mut spec.half_width, &mut spec.relative_half_width] {
+        for v in [
+            &mut spec.sigma,
+            &mut spec.relative_sigma,
+            &mut spec.half_width,
+            &mut spec.relative_half_width,
+        ] {
             *v = v.map(|v| v * scale);
         }
-        k.parameter.distribution(&nominal.device, &spec.tolerance(x, k.to_si))
+        k.parameter
+            .distribution(&nominal.device, &spec.tolerance(x, k.to_si))
     }
 
     /// Evaluates every row of `values` (SI parameter values) on every core, advancing the

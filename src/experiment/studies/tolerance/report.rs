@@ -12,6 +12,7 @@ use crate::experiment::spec::{ExperimentFile, ToleranceSpec};
 use crate::experiment::studies::common::sig;
 use crate::experiment::studies::common::table::Table;
 use crate::uq::distribution::Shape;
+use crate::uq::requirement::Bound;
 use crate::uq::sampling::SamplingMethod;
 use crate::uq::sobol::{IndexEstimate, SobolIndices};
 use std::fmt::Write;
@@ -40,7 +41,9 @@ fn pct(x: f64, digits: usize) -> String {
 /// The parameter's value in its key's unit.
 fn in_unit(r: &ToleranceResult, j: usize, si: f64) -> String {
     let p = &r.parameters[j];
-    format!("{} {}", sig(si / p.to_si, 4), p.unit).trim_end().to_string()
+    format!("{} {}", sig(si / p.to_si, 4), p.unit)
+        .trim_end()
+        .to_string()
 }
 
 fn headline(r: &ToleranceResult) -> String {
@@ -84,10 +87,18 @@ fn headline(r: &ToleranceResult) -> String {
     };
     let measure = match r.ranking.measure {
         RankingMeasure::TotalIndex => "total Sobol index S_Ti",
-        RankingMeasure::Correlation => "|Pearson correlation| over the yield sample (no indices asked for)",
+        RankingMeasure::Correlation => {
+            "|Pearson correlation| over the yield sample (no indices asked for)"
+        }
     };
     let ranked: Vec<String> = (r.ranking.order.iter().take(3))
-        .map(|&j| format!("`{}` ({})", r.parameters[j].key, sig(r.ranking.scores[j], 2)))
+        .map(|&j| {
+            format!(
+                "`{}` ({})",
+                r.parameters[j].key,
+                sig(r.ranking.scores[j], 2)
+            )
+        })
         .collect();
     let _ = writeln!(
         md,
@@ -98,7 +109,14 @@ fn headline(r: &ToleranceResult) -> String {
 }
 
 fn parameters(r: &ToleranceResult) -> String {
-    let mut t = Table::new(["parameter", "nominal", "distribution", "spread", "truncated to", "probability kept"]);
+    let mut t = Table::new([
+        "parameter",
+        "nominal",
+        "distribution",
+        "spread",
+        "truncated to",
+        "probability kept",
+    ]);
     for (j, p) in r.parameters.iter().enumerate() {
         let (shape, what) = match p.shape {
             Shape::Normal => ("normal", "σ"),
@@ -106,15 +124,26 @@ fn parameters(r: &ToleranceResult) -> String {
         };
         let rel = p.scale / p.nominal.abs();
         t.row([
-            format!("`{}` ({})", p.key, parameter_symbol(p.parameter)),
+            // `|d31|` would end the Markdown cell.
+            format!(
+                "`{}` ({})",
+                p.key,
+                parameter_symbol(p.parameter).replace('|', "\\|")
+            ),
             in_unit(r, j, p.nominal),
             shape.to_string(),
             format!("{what} {} ({})", in_unit(r, j, p.scale), pct(rel, 3)),
-            format!("[{}, {}]", in_unit(r, j, p.bounds.0), in_unit(r, j, p.bounds.1)),
+            format!(
+                "[{}, {}]",
+                in_unit(r, j, p.bounds.0),
+                in_unit(r, j, p.bounds.1)
+            ),
             sig(p.retained_mass, 4),
         ]);
     }
-    format!("**Tolerances** (each distribution centred on the nominal, truncated to its physical range and the file's truncation):\n\n{t}\n")
+    format!(
+        "**Tolerances** (each distribution centred on the nominal, truncated to its physical range and the file's truncation):\n\n{t}\n"
+    )
 }
 
 fn yields(r: &ToleranceResult) -> String {
@@ -125,7 +154,11 @@ fn yields(r: &ToleranceResult) -> String {
         "yield".to_string(),
         format!("Wilson {level} interval"),
     ]);
-    let rows = r.requirements.iter().map(|q| q.label.clone()).chain(["every requirement".to_string()]);
+    let rows = r
+        .requirements
+        .iter()
+        .map(|q| q.label.clone())
+        .chain(["every requirement".to_string()]);
     for (label, e) in rows.zip(r.yields.per_requirement.iter().chain([&r.yields.all])) {
         t.row([
             format!("`{label}`"),
@@ -142,10 +175,24 @@ fn yields(r: &ToleranceResult) -> String {
 }
 
 fn metrics(r: &ToleranceResult) -> String {
-    let mut t = Table::new(["metric", "nominal", "mean", "standard deviation", "central 95 % of devices", "relative to nominal"]);
+    let mut t = Table::new([
+        "metric",
+        "nominal",
+        "mean",
+        "standard deviation",
+        "central 95 % of devices",
+        "relative to nominal",
+    ]);
     for &k in &r.metrics {
         let (Some(s), nominal) = (r.metric_stats(k), r.nominal_value(k)) else {
-            t.row([metric_label(k), "—".into(), "no value".into(), "—".into(), "—".into(), "—".into()]);
+            t.row([
+                metric_label(k),
+                "—".into(),
+                "no value".into(),
+                "—".into(),
+                "—".into(),
+                "—".into(),
+            ]);
             continue;
         };
         let relative = nominal.map_or("—".to_string(), |n| {
@@ -161,17 +208,28 @@ fn metrics(r: &ToleranceResult) -> String {
             relative,
         ]);
     }
-    format!("**Metrics over the yield sample** (file units; quantiles interpolate between order statistics):\n\n{t}\n")
+    format!(
+        "**Metrics over the yield sample** (file units; quantiles interpolate between order statistics):\n\n{t}\n"
+    )
 }
 
 fn index_cell(e: &IndexEstimate) -> String {
-    format!("{} [{}, {}]", sig(e.value, 2), sig(e.lower, 2), sig(e.upper, 2))
+    format!(
+        "{} [{}, {}]",
+        sig(e.value, 2),
+        sig(e.lower, 2),
+        sig(e.upper, 2)
+    )
 }
 
 fn index_table(r: &ToleranceResult, s: &SobolIndices) -> String {
     let mut t = Table::new(["parameter", "first order S_i", "total S_Ti"]);
     for (j, p) in r.parameters.iter().enumerate() {
-        t.row([format!("`{}`", p.key), index_cell(&s.first_order[j]), index_cell(&s.total[j])]);
+        t.row([
+            format!("`{}`", p.key),
+            index_cell(&s.first_order[j]),
+            index_cell(&s.total[j]),
+        ]);
     }
     t.to_string()
 }
@@ -190,12 +248,21 @@ fn indices(r: &ToleranceResult) -> String {
         ix.resamples,
         ix.failures.len()
     );
-    let outputs = std::iter::once(("pass/fail of every requirement".to_string(), &ix.pass))
-        .chain(ix.metrics.iter().map(|m| (metric_label(m.metric), &m.indices)));
+    let outputs = std::iter::once(("pass/fail of every requirement".to_string(), &ix.pass)).chain(
+        ix.metrics
+            .iter()
+            .map(|m| (metric_label(m.metric), &m.indices)),
+    );
     for (name, s) in outputs {
         match s {
             Ok(s) => {
-                let _ = writeln!(md, "*{name}* (variance {}, {} rows used):\n\n{}", sig(s.variance, 3), s.rows_used, index_table(r, s));
+                let _ = writeln!(
+                    md,
+                    "*{name}* (variance {}, {} rows used):\n\n{}",
+                    sig(s.variance, 3),
+                    s.rows_used,
+                    index_table(r, s)
+                );
             }
             Err(e) => {
                 let _ = writeln!(md, "*{name}*: no indices — {e}.\n");
@@ -226,9 +293,12 @@ fn target(r: &ToleranceResult) -> String {
             sig(*missed_at, 3)
         ),
         TargetOutcome::Unreachable => format!(
-            "**No tolerance of `{}` alone reaches it**: held at its nominal the yield is still {}; the other tolerances (or the nominal's margins) must change.",
+            "**No tolerance of `{}` alone reaches it**: held at its nominal the yield is still {}; the other tolerances (or the nominal's margins) must change.{}",
             p.key,
-            t.evaluations.first().map_or("—".into(), |e| sig(e.estimate.value(), 3))
+            t.evaluations
+                .first()
+                .map_or("—".into(), |e| sig(e.estimate.value(), 3)),
+            margin_needed(r, t.target)
         ),
         TargetOutcome::Stopped(e) => format!("The search stopped: {e}."),
     };
@@ -239,23 +309,73 @@ fn target(r: &ToleranceResult) -> String {
             sig(e.scale, 3),
             in_unit(r, t.parameter, e.scale * p.scale),
             sig(e.estimate.value(), 4),
-            format!("[{}, {}]", sig(e.estimate.wilson.lower, 3), sig(e.estimate.wilson.upper, 3)),
+            format!(
+                "[{}, {}]",
+                sig(e.estimate.wilson.lower, 3),
+                sig(e.estimate.wilson.upper, 3)
+            ),
         ]);
     }
     format!("{md}\n\n{table}\n")
 }
 
+/// The margin the nominal would need on the most failing requirement for `target` of
+/// the devices to meet it alone, at the file's tolerances: the distance from its bound to
+/// the metric's (1 − target) quantile (or target quantile for an upper bound).
+fn margin_needed(r: &ToleranceResult, target: f64) -> String {
+    let Some(i) = r.yields.most_failing else {
+        return String::new();
+    };
+    let q = &r.requirements[i];
+    let (bound, p, shift_sign) = match q.bound {
+        Bound::AtLeast(a) => (a, 1.0 - target, 1.0),
+        Bound::AtMost(b) => (b, target, -1.0),
+        Bound::Within(..) => return String::new(),
+    };
+    let (Some(quantile), Some(nominal)) =
+        (r.metric_quantile(q.metric, p), r.nominal_value(q.metric))
+    else {
+        return String::new();
+    };
+    let bound = bound / q.metric.to_si();
+    let shift = shift_sign * (bound - quantile);
+    if shift <= 0.0 {
+        return String::new();
+    }
+    let unit = q.metric.unit();
+    format!(
+        " At the file's tolerances, {} of the devices meet `{}` alone when the nominal's {} moves from {} by {} {unit} ({} of it) away from the bound: its {} quantile over the yield sample is {}.",
+        pct(target, 3),
+        q.label,
+        metric_label(q.metric),
+        sig(nominal, 4),
+        sig(shift, 3),
+        pct(shift / nominal.abs(), 2),
+        pct(p, 2),
+        sig(quantile, 4)
+    )
+}
+
 fn failure_rows(r: &ToleranceResult, records: &[&SampleRecord], t: &mut Table) {
     for s in records.iter().take(LISTED_FAILURES) {
-        let inputs: Vec<String> = (s.inputs.iter().enumerate()).map(|(j, &v)| in_unit(r, j, v)).collect();
+        let inputs: Vec<String> = (s.inputs.iter().enumerate())
+            .map(|(j, &v)| in_unit(r, j, v))
+            .collect();
         let error = s.outcome.as_ref().err().cloned().unwrap_or_default();
-        t.row([s.index.to_string(), inputs.join(", "), error.replace('|', "\\|")]);
+        t.row([
+            s.index.to_string(),
+            inputs.join(", "),
+            error.replace('|', "\\|"),
+        ]);
     }
 }
 
 fn failures(r: &ToleranceResult) -> String {
     let sample: Vec<&SampleRecord> = r.failures().collect();
-    let saltelli: Vec<&SampleRecord> = r.indices.as_ref().map_or(vec![], |i| i.failures.iter().collect());
+    let saltelli: Vec<&SampleRecord> = r
+        .indices
+        .as_ref()
+        .map_or(vec![], |i| i.failures.iter().collect());
     if sample.is_empty() && saltelli.is_empty() {
         return "**Failed devices:** none; the model ran every device of the yield sample and of the Saltelli design.\n\n".into();
     }
@@ -272,7 +392,11 @@ fn failures(r: &ToleranceResult) -> String {
             md,
             "**Failed devices of the {what}: {}** (each counted as failing every requirement){}:\n\n{t}",
             records.len(),
-            if more > 0 { format!("; the first {LISTED_FAILURES} of them") } else { String::new() }
+            if more > 0 {
+                format!("; the first {LISTED_FAILURES} of them")
+            } else {
+                String::new()
+            }
         );
     }
     md
@@ -292,7 +416,10 @@ fn numerics(f: &ExperimentFile, spec: &ToleranceSpec, r: &ToleranceResult) -> St
             run.orifice_nodes
         )
     } else {
-        format!("modal analysis and theory only (no metric needs the puff), {} plate nodes", run.diaphragm_nodes)
+        format!(
+            "modal analysis and theory only (no metric needs the puff), {} plate nodes",
+            run.diaphragm_nodes
+        )
     };
     format!(
         "**Numerics:** {what}. The drive is the nominal's voltage for every device (the electronics do not follow a \
