@@ -23,6 +23,7 @@ mod studies_a;
 mod studies_b;
 mod support;
 mod theory;
+mod tolerance;
 mod uq;
 mod viewer;
 mod waveform;

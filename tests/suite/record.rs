@@ -207,3 +207,36 @@ fn without_a_viewer_the_message_says_how_to_install_one() {
     );
     assert!(text.contains("--save-rrd"), "{text}");
 }
+
+#[test]
+fn bar_series_are_recorded_as_static_bar_charts() {
+    // A tolerance study's histograms, yields and Sobol indices are bars.
+    let dir = tempfile::tempdir().expect("tmp");
+    let path = dir.path().join("plate.toml");
+    let indices = "[tolerance.indices]\nbase_samples = 64\n";
+    std::fs::write(&path, crate::tolerance::plate_file("sobol", 64, 1, indices)).expect("write");
+    let exp = experiment::load(&path).expect("plate");
+    let out = experiment::run(&exp, &NoProgress).expect("runs");
+    let bar_series = (out.figures.iter())
+        .flat_map(|f| &f.panels)
+        .flat_map(|p| &p.series)
+        .filter(|s| s.style == microjet::figure::SeriesStyle::Bars)
+        .count();
+    assert!(bar_series >= 5, "histograms, yields, indices: {bar_series}");
+    let (mut rec, storage) = Recorder::memory().expect("memory sink");
+    let counts = rec.record_study(&exp, &out, None).expect("record");
+    rec.finish().expect("finish");
+    let logged = read_back(storage.take());
+    let text = ["about", "headline_numbers", "report", "simulation/notes"];
+    let charts: Vec<&String> = (logged.iter())
+        .filter(|(k, e)| {
+            k.starts_with("plate_yield/")
+                && e.rows == 0
+                && e.static_rows == 1
+                && !text.iter().any(|t| k.ends_with(t))
+        })
+        .map(|(k, _)| k)
+        .collect();
+    assert_eq!(charts.len(), bar_series, "{charts:#?}");
+    assert!(counts.series >= bar_series);
+}
