@@ -153,7 +153,8 @@ fn yields(file: &ExperimentFile, r: &ToleranceResult) -> Figure {
     let bar_panel = Panel::new(
         format!("yield of {} devices", r.samples.len()),
         Axis::categorical("requirement", names),
-        Axis::linear("yield").with_range(0.0, 1.05),
+        // Room above the bars for the legend.
+        Axis::linear("yield").with_range(0.0, 1.3),
     )
     .with_series(Series::bars("yield", bars, 0.6).with_color(PASS))
     .with_series(whiskers(
@@ -261,7 +262,7 @@ fn scatter(file: &ExperimentFile, r: &ToleranceResult) -> Figure {
         super::indices::RankingMeasure::Correlation => "|correlation|",
     };
     let mut panel = Panel::new(
-        format!("most influential by {by}"),
+        format!("pass and fail over the two most influential tolerances (by {by})"),
         Axis::linear(parameter_label(key_parameter(r, i), pi.unit)),
         Axis::linear(y_label),
     )
@@ -280,7 +281,7 @@ fn scatter(file: &ExperimentFile, r: &ToleranceResult) -> Figure {
     let panel = panel.with_marker(Marker::point(pi.nominal / pi.to_si, y_nominal, "nominal"));
     Figure::single(
         format!("{}.scatter", file.id),
-        format!("{}: pass and fail over the dominant tolerances", file.title),
+        format!("{}: pass and fail", file.title),
         panel,
     )
 }

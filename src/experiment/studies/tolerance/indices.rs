@@ -8,7 +8,9 @@
 //! indicator does not vary over the design) the absolute Pearson correlation of each
 //! parameter with the indicator over the yield sample; when no device fails (or none
 //! passes), the same measures of the metric of the most failing (else the first)
-//! requirement.
+//! requirement. When failures are rare, the few failing rows of the Saltelli design make
+//! the indicator's indices noise (a bootstrap interval wider than
+//! [`MAX_INDICATOR_INTERVAL`]); the metric of the most failing requirement ranks then.
 
 use super::compute::{SampleRecord, Yields, records};
 use super::nominal::Nominal;
@@ -20,6 +22,11 @@ use crate::uq::runner::metric_column;
 use crate::uq::sampling::SaltelliDesign;
 use crate::uq::sobol::{Bootstrap, SobolIndices, sobol_indices};
 use serde::Serialize;
+
+/// Widest bootstrap interval of a total index of the pass/fail indicator at which the
+/// indicator ranks the parameters: an interval wider than the whole range [0, 1] of an
+/// index says nothing about it.
+pub const MAX_INDICATOR_INTERVAL: f64 = 1.0;
 
 /// The indices of one metric (or why they are undefined).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -147,11 +154,19 @@ pub fn ranking(
     indices: Option<&IndicesResult>,
 ) -> Ranking {
     let all = yields.all.proportion;
-    let target = if all.successes > 0 && all.successes < all.trials {
+    let most_failing = (plan.requirements.get(yields.most_failing.unwrap_or(0))).map(|r| r.metric);
+    let noisy = |s: &SobolIndices| {
+        s.total
+            .iter()
+            .any(|e| e.upper - e.lower > MAX_INDICATOR_INTERVAL)
+    };
+    let indicator_is_noise = indices.is_some_and(|i| {
+        i.pass.as_ref().is_ok_and(noisy) && most_failing.is_some_and(|m| i.of(m).is_some())
+    });
+    let target = if all.successes > 0 && all.successes < all.trials && !indicator_is_noise {
         None
     } else {
-        let r = yields.most_failing.unwrap_or(0);
-        plan.requirements.get(r).map(|r| r.metric)
+        most_failing
     };
     let from_indices = indices.and_then(|i| match target {
         None => i.pass.as_ref().ok(),

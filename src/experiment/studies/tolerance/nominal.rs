@@ -10,8 +10,9 @@
 //!   study's simulated check resolves (`design::verify`), less τ_d, which needs a
 //!   design's k_d.
 //! * From a design experiment (`design_file`): its optimum and the design study's own
-//!   simulated check of it — the same device, step, time step and duration
-//!   ([`design_nominal`]).
+//!   simulated check of it — the same device, step and duration, and its time scales —
+//!   resolved with the tolerance file's `grid.steps_per_period` ([`design_nominal`]): the
+//!   tolerance study runs thousands of devices, the design one.
 
 use crate::analysis::device_metrics::{StepRun, modal_metrics};
 use crate::design::verify::{SimulationSettings, simulate};
@@ -54,7 +55,7 @@ pub fn nominal(ctx: &Context<'_>, spec: &ToleranceSpec) -> Result<Nominal, Study
     let path = folder.join(name);
     let design = load(&path)
         .map_err(|e| ctx.analysis_error(format!("tolerance.design_file = {name:?}: {e}")))?;
-    let (device, run) = design_nominal(&design)?;
+    let (device, run) = design_nominal(&design, ctx.experiment.file.grid.steps_per_period)?;
     Ok(Nominal {
         device,
         run,
@@ -62,9 +63,13 @@ pub fn nominal(ctx: &Context<'_>, spec: &ToleranceSpec) -> Result<Nominal, Study
     })
 }
 
-/// The optimum of a design experiment and the design study's simulated check of it: the
-/// one place a tolerance study reads a design (the design study's public API).
-pub fn design_nominal(design: &Experiment) -> Result<(Device, StepRun), StudyError> {
+/// The optimum of a design experiment and the design study's simulated check of it, at
+/// `steps_per_time_scale` time steps per shortest time scale: the one place a tolerance
+/// study reads a design (the design study's public API).
+pub fn design_nominal(
+    design: &Experiment,
+    steps_per_time_scale: usize,
+) -> Result<(Device, StepRun), StudyError> {
     let f = &design.file;
     let analysis = |message: String| StudyError::Analysis {
         study: f.id.clone(),
@@ -88,8 +93,7 @@ pub fn design_nominal(design: &Experiment) -> Result<(Device, StepRun), StudyErr
     let v = spec.verification.as_ref();
     let settings = SimulationSettings {
         duration_response_times: v.map_or(3.0, |v| v.duration_response_times),
-        steps_per_time_scale: (v.and_then(|v| v.steps_per_time_scale))
-            .unwrap_or(f.grid.steps_per_period),
+        steps_per_time_scale,
         orifice_nodes: f.grid.orifice_nodes,
         trace_points: 2,
     };

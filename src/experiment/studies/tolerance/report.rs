@@ -83,7 +83,10 @@ fn headline(r: &ToleranceResult) -> String {
     }
     let target = match r.ranking.target {
         None => "the pass/fail of every requirement".to_string(),
-        Some(k) => format!("{} (no device both passes and fails)", metric_label(k)),
+        Some(k) => format!(
+            "{}, the metric of the most failing requirement (the pass/fail indicator varies too little to rank by)",
+            metric_label(k)
+        ),
     };
     let measure = match r.ranking.measure {
         RankingMeasure::TotalIndex => "total Sobol index S_Ti",
@@ -342,9 +345,12 @@ fn margin_needed(r: &ToleranceResult, target: f64) -> String {
     if shift <= 0.0 {
         return String::new();
     }
-    let unit = q.metric.unit();
+    let unit = match q.metric.unit() {
+        "" => String::new(),
+        u => format!(" {u}"),
+    };
     format!(
-        " At the file's tolerances, {} of the devices meet `{}` alone when the nominal's {} moves from {} by {} {unit} ({} of it) away from the bound: its {} quantile over the yield sample is {}.",
+        " At the file's tolerances, {} of the devices meet `{}` alone when the nominal's {} moves from {} by {}{unit} ({} of it) away from the bound: its {} quantile over the yield sample is {}.",
         pct(target, 3),
         q.label,
         metric_label(q.metric),
