@@ -349,3 +349,48 @@ fn every_repository_study_opens_on_the_committed_results() {
         }
     }
 }
+
+#[test]
+fn a_tolerance_study_runs_with_progress_and_cancels() {
+    // The kind's progress total is every device it will evaluate; the window shows the
+    // run's result when it finishes and keeps the old one when cancelled.
+    let p = Project {
+        dir: tempfile::tempdir().expect("tmp"),
+    };
+    std::fs::create_dir_all(p.experiments()).expect("mkdir");
+    let short = crate::tolerance::plate_file("sobol", 256, 1, "");
+    std::fs::write(p.experiments().join("a_plate.toml"), &short).expect("write");
+    let long = crate::tolerance::plate_file("monte_carlo", 1_000_000, 1, "")
+        .replace("id = \"plate_yield\"", "id = \"plate_long\"");
+    std::fs::write(p.experiments().join("b_plate_long.toml"), long).expect("write");
+    let mut h = harness(viewer(&p));
+    h.run();
+    let entries = h.state().catalog().entries.clone();
+    let entry = |id: &str| entries.iter().find(|e| e.id == id).expect("listed").clone();
+    h.get_by_label(&Viewer::list_label(&entry("plate_yield")))
+        .click();
+    h.run();
+    h.get_by_label("Run").click();
+    h.step();
+    wait_until(&mut h, "the tolerance run to finish", |h| {
+        !h.state().running()
+    });
+    assert!(has_label_containing(&h, "Run finished"));
+    let y = (h.state().shown_quantities().iter())
+        .find(|q| q.id == "plate_yield.yield")
+        .expect("the yield is shown")
+        .value;
+    assert!((y - 0.8).abs() < 0.06, "yield {y}, exact 0.8");
+    h.get_by_label(&Viewer::list_label(&entry("plate_long")))
+        .click();
+    h.run();
+    h.get_by_label("Run").click();
+    h.step();
+    h.step();
+    assert!(h.state().running());
+    h.get_by_label("Cancel").click();
+    wait_until(&mut h, "the cancelled run to stop", |h| {
+        !h.state().running()
+    });
+    assert!(has_label_containing(&h, "Run cancelled"));
+}
