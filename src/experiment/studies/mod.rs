@@ -209,5 +209,6 @@ pub fn estimate_kind(file: &ExperimentFile, device: &Device) -> Option<Estimate>
         }
         StudyKind::Demands => estimate::<demands::Demands>(file, device),
         StudyKind::Design => design::estimate(file, device),
+        StudyKind::Tolerance => estimate::<tolerance::Tolerance>(file, device),
     }
 }

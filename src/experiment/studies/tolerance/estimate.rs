@@ -1,5 +1,4 @@
-//! The work of a tolerance study, for issue 12's estimate hook (`experiment::estimate`,
-//! branch `bounded`; this file is wired as `mod estimate;` when that branch is merged):
+//! The work of a tolerance study, for the estimate hook (`experiment::estimate`):
 //! `ToleranceSpec::sample_count` devices at most (the yield sample, N(d + 2) runs of the
 //! Saltelli design, 1 + `bisection_steps` re-evaluations of the yield sample by the
 //! target search), each one mode-1 analysis and, when a metric needs the puff, one

@@ -17,8 +17,7 @@
 //! `run.duration / run.dt` steps (none when no metric needs the puff).
 
 mod compute;
-// `estimate.rs` (the work estimate of issue 12) is wired as `mod estimate;` with the
-// `bounded` branch, which brings `experiment::estimate`.
+mod estimate;
 mod figures;
 mod indices;
 mod labels;
