@@ -207,27 +207,25 @@ fn check(what: &str, device: Device, dt: f64, drive: Waveform) {
     let round_off = 8.0 * f64::EPSILON * pa / tight.gauge_scale;
     let tight_bound = round_off.max(1e-12);
     let today_bound = 1e-10 * pa / today.gauge_scale;
-    for i in 0..4 {
+    for (i, name) in NAMES.iter().enumerate() {
         println!(
-            "{what}: {}: max relative difference {:.1e} from the oracle at 1e-15 P_a (bound {:.1e}), {:.1e} at today's 1e-10 P_a (bound {:.1e})",
-            NAMES[i], tight.relative[i], tight_bound, today.relative[i], today_bound
+            "{what}: {name}: max relative difference {:.1e} from the oracle at 1e-15 P_a (bound {:.1e}), {:.1e} at today's 1e-10 P_a (bound {:.1e})",
+            tight.relative[i], tight_bound, today.relative[i], today_bound
         );
     }
     println!(
         "{what}: orifice solves per step {:.3} (linearised), {:.3} (secant at 1e-10), {:.3} (secant at 1e-15)",
         tight.evaluations, today.oracle_evaluations, tight.oracle_evaluations
     );
-    for i in 0..4 {
+    for (i, name) in NAMES.iter().enumerate() {
         assert!(
             tight.relative[i] <= tight_bound,
-            "{what}: {} differs by {:e} of its scale",
-            NAMES[i],
+            "{what}: {name} differs by {:e} of its scale",
             tight.relative[i]
         );
         assert!(
             today.relative[i] <= today_bound,
-            "{what}: {} differs by {:e} of its scale from the 1e-10 oracle",
-            NAMES[i],
+            "{what}: {name} differs by {:e} of its scale from the 1e-10 oracle",
             today.relative[i]
         );
     }
