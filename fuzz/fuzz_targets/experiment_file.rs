@@ -35,7 +35,7 @@ fuzz_target!(|data: &[u8]| {
             Preset::Crook
         };
         let spec = DeviceSpec {
-            preset,
+            preset: Some(preset),
             g_um: next(),
             damping_factor: next(),
             orifice_radius_mm: next(),
@@ -47,6 +47,12 @@ fuzz_target!(|data: &[u8]| {
             piezo_thickness_um: next(),
             structural_damping: next(),
             d31_pm_per_v: next(),
+            diaphragm_youngs_modulus_gpa: next(),
+            diaphragm_poisson_ratio: next(),
+            piezo_relative_permittivity: next(),
+            gas_density_kg_per_m3: next(),
+            gas_gamma: next(),
+            ..DeviceSpec::default()
         };
         if let Ok(device) = build_device(&spec, 12) {
             let _ = regime_warnings(&device, &conditions(20.0, 12));

@@ -17,6 +17,8 @@ use super::diagnostics::parse_structure;
 use super::problem::Report;
 pub use super::problem::{Excerpt, Problem};
 use super::spec::ExperimentFile;
+use super::device_file::{load_device_file, resolve};
+use super::spec::device::overlay::check_complete;
 use super::spec::device::push_model_error;
 pub use super::spec::device::{MAX_D31_PM_PER_V, build_device};
 pub use super::spec::drive::{drive_amplitude, waveform};
@@ -70,7 +72,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Experiment, ExperimentError> {
         problems,
     };
     let structure = parse_structure(text);
-    let Some(file) = structure.file else {
+    let Some(mut file) = structure.file else {
         return Err(invalid(structure.problems));
     };
     let structural = structure.problems;
@@ -79,7 +81,22 @@ pub fn parse(text: &str, path: &Path) -> Result<Experiment, ExperimentError> {
         doc: structure.doc.get_ref(),
         problems: vec![],
     };
+    if let Some(name) = file.device.file.clone() {
+        let device_path = resolve(path, &name);
+        match load_device_file(&device_path) {
+            Ok(base) => file.device.base = Some(Box::new(base)),
+            Err(ExperimentError::Read { path: tried, source }) => c.push(
+                "device.file",
+                format!("cannot read device file \"{name}\" (tried {}): {source}", tried.display()),
+            ),
+            // The device file's own problems, with its lines.
+            Err(e) => return Err(e),
+        }
+    }
     file.check(&mut c);
+    if c.problems.is_empty() {
+        check_complete(&file.device, &mut c);
+    }
     file.device.check_geometry(&mut c);
     if structural.is_empty() && c.problems.is_empty() {
         // Building the device catches what only the model knows.

@@ -6,6 +6,7 @@
 //! binary, the viewer and the snapshot tests decide where results go.
 
 pub mod check;
+pub mod device_file;
 pub mod diagnostics;
 pub mod load;
 pub mod problem;

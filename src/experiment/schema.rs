@@ -14,7 +14,7 @@
 //! field is required exactly when leaving it out of the probe's map makes the derived
 //! code raise `missing_field` (a `#[serde(default)]` or `Option` field does not).
 
-use super::spec::ExperimentFile;
+use super::spec::{DeviceSpec, ExperimentFile};
 use super::spelling::quoted_list;
 use serde::de::{self, DeserializeSeed, Deserializer, IntoDeserializer, Visitor};
 use std::fmt;
@@ -135,6 +135,12 @@ fn plural(description: &str) -> String {
         .strip_prefix("a ")
         .or_else(|| description.strip_prefix("an "))
         .map_or_else(|| description.to_string(), |d| format!("{d}s"))
+}
+
+/// The shape of a device file ([`DeviceSpec`] at the top level), probed once.
+pub fn device_schema() -> &'static Shape {
+    static SCHEMA: OnceLock<Shape> = OnceLock::new();
+    SCHEMA.get_or_init(probe_schema::<DeviceSpec>)
 }
 
 /// The shape of [`ExperimentFile`], probed once.

@@ -306,7 +306,7 @@ proptest! {
         damping in maybe_f64(), d31 in maybe_f64(), nodes in 0usize..200,
     ) {
         let spec = DeviceSpec {
-            preset: if pressure_jump { Preset::PressureJump } else { Preset::Crook },
+            preset: Some(if pressure_jump { Preset::PressureJump } else { Preset::Crook }),
             g_um: g,
             damping_factor,
             orifice_radius_mm: orifice_radius,
@@ -318,6 +318,7 @@ proptest! {
             piezo_thickness_um: piezo_thickness,
             structural_damping: damping,
             d31_pm_per_v: d31,
+            ..DeviceSpec::default()
         };
         if let Ok(device) = build_device(&spec, nodes) {
             prop_assert!(device.validate().is_ok());

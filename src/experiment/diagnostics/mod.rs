@@ -25,8 +25,8 @@ mod prune;
 mod walk;
 
 use super::problem::{Problem, floor_boundary};
-use super::schema::{Shape, experiment_schema};
-use super::spec::ExperimentFile;
+use super::schema::{Shape, device_schema, experiment_schema};
+use super::spec::{DeviceSpec, ExperimentFile};
 use prune::prune_at;
 use serde::Deserialize;
 use std::collections::BTreeSet;
@@ -51,19 +51,36 @@ pub(super) fn shown(text: &str, span: &Range<usize>) -> String {
 }
 
 /// The outcome of the syntax and structure passes.
-pub struct Structure<'t> {
+pub struct Structure<'t, T = ExperimentFile> {
     /// The deserialized file: the file itself when `problems` is empty; otherwise a
     /// stand-in (offending keys pruned, missing ones filled) on which the semantic
     /// checks of the untouched tables can still run. `None` after a syntax error.
-    pub file: Option<ExperimentFile>,
+    pub file: Option<T>,
     /// The parsed document with every key's and value's span.
     pub doc: Spanned<DeTable<'t>>,
     /// Every syntax or structural problem, in file order.
     pub problems: Vec<Problem>,
 }
 
-/// Parses `text` and checks its structure against the schema.
+/// Parses experiment `text` and checks its structure against the schema.
 pub fn parse_structure(text: &str) -> Structure<'_> {
+    parse_as(text, experiment_schema(), true, "an experiment file")
+}
+
+/// Parses device-file `text` (the keys of a `[device]` table at the top level) and
+/// checks its structure against the [`DeviceSpec`] schema.
+pub fn parse_device_structure(text: &str) -> Structure<'_, DeviceSpec> {
+    parse_as(text, device_schema(), false, "a device file")
+}
+
+/// The syntax and structure passes against `schema`; `kind_tables` for experiment
+/// files (one `[kind]` table, the one of `kind`).
+fn parse_as<'t, T: for<'de> Deserialize<'de>>(
+    text: &'t str,
+    schema: &'static Shape,
+    kind_tables: bool,
+    what: &str,
+) -> Structure<'t, T> {
     let (doc, syntax) = DeTable::parse_recoverable(text);
     if !syntax.is_empty() {
         // The recovered document would give follow-on noise; syntax first.
@@ -88,11 +105,13 @@ pub fn parse_structure(text: &str) -> Structure<'_> {
         text,
         problems: vec![],
         missing: BTreeSet::new(),
+        schema,
     };
-    let schema = experiment_schema();
     let root_span = pruned.span();
-    // A [kind] table of another kind is one problem, not one per key inside it.
-    walker.kind_tables(pruned.get_mut());
+    if kind_tables {
+        // A [kind] table of another kind is one problem, not one per key inside it.
+        walker.kind_tables(pruned.get_mut());
+    }
     if let Shape::Struct { fields, .. } = schema {
         walker.table("", root_span, pruned.get_mut(), fields);
     }
@@ -104,7 +123,7 @@ pub fn parse_structure(text: &str) -> Structure<'_> {
             text,
             None,
             "(file)",
-            "could not be read as an experiment file",
+            format!("could not be read as {what}"),
         ));
     }
     Structure {
@@ -116,13 +135,13 @@ pub fn parse_structure(text: &str) -> Structure<'_> {
 
 /// Serde sees what the walk cannot (untagged values); each error prunes its key
 /// and the next attempt continues past it.
-fn deserialize_pruning(
+fn deserialize_pruning<T: for<'de> Deserialize<'de>>(
     text: &str,
     pruned: &mut Spanned<DeTable<'_>>,
     walker: &mut Walker<'_>,
-) -> Option<ExperimentFile> {
+) -> Option<T> {
     for _ in 0..64 {
-        let e = match ExperimentFile::deserialize(toml::de::Deserializer::from(pruned.clone())) {
+        let e = match T::deserialize(toml::de::Deserializer::from(pruned.clone())) {
             Ok(f) => return Some(f),
             Err(e) => e,
         };

@@ -7,7 +7,7 @@
 use super::prune::{join, placeholder};
 use super::shown;
 use crate::experiment::problem::Problem;
-use crate::experiment::schema::{Field, Shape, experiment_schema};
+use crate::experiment::schema::{Field, Shape};
 use crate::experiment::spec::StudyKind;
 use crate::experiment::spelling::{nearest, quoted_list};
 use std::collections::BTreeSet;
@@ -42,6 +42,8 @@ pub(super) struct Walker<'t> {
     pub(super) problems: Vec<Problem>,
     /// Required keys that are absent or were pruned.
     pub(super) missing: BTreeSet<String>,
+    /// The shape of the whole file (an experiment or a device file).
+    pub(super) schema: &'static Shape,
 }
 
 impl Walker<'_> {
@@ -73,7 +75,7 @@ impl Walker<'_> {
                     }
                 }
                 None => {
-                    let message = unknown_key_message(path, key, fields);
+                    let message = unknown_key_message(self.schema, path, key, fields);
                     self.push(key_span, child, message);
                     remove.push(key.to_string());
                 }
@@ -272,12 +274,12 @@ fn scalar_mismatch(shape: &Shape, value: &DeValue<'_>) -> Option<&'static str> {
 
 /// "unknown key …" with the nearest key of the table, or the table the key belongs
 /// in, or the table's keys.
-fn unknown_key_message(path: &str, key: &str, fields: &[Field]) -> String {
+fn unknown_key_message(schema: &Shape, path: &str, key: &str, fields: &[Field]) -> String {
     let here = place(path);
     if let Some(n) = nearest(key, fields.iter().map(|f| f.name)) {
         return format!("unknown key {here}; did you mean `{n}`?");
     }
-    let elsewhere: Vec<String> = experiment_schema()
+    let elsewhere: Vec<String> = schema
         .paths()
         .into_iter()
         .filter(|(p, f)| f.name == key && p.rsplit_once('.').map_or("", |(t, _)| t) != path)

@@ -152,7 +152,7 @@ impl ExperimentFile {
                 ),
             );
         }
-        self.device.check(c);
+        self.device.check(c, "device.");
         self.drive.check(c);
         self.grid.check(c);
         for (i, r) in f.references.iter().enumerate() {

@@ -82,7 +82,9 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<HelmholtzOrificeR
     let mut geometries = vec![];
     if h.crook {
         let spec = DeviceSpec {
-            preset: Preset::Crook,
+            preset: Some(Preset::Crook),
+            file: None,
+            base: None,
             ..f.device.clone()
         };
         let spec = DeviceSpec {
@@ -97,7 +99,9 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<HelmholtzOrificeR
     }
     for &g in &h.g_um {
         let spec = DeviceSpec {
-            preset: Preset::PressureJump,
+            preset: Some(Preset::PressureJump),
+            file: None,
+            base: None,
             g_um: Some(g),
             ..f.device.clone()
         };
