@@ -10,6 +10,7 @@
 use crate::experiment::{Experiment, StudyOutput};
 use crate::output::{
     OutputError, ResultsFile, remove_stale_temporaries, write_atomic, write_figure_csv,
+    write_tree_atomic,
 };
 use crate::plot::{render_png, render_svg};
 use std::fmt::Write;
@@ -63,6 +64,11 @@ pub fn write_study(
             }
             written.push(path);
         }
+    }
+    for export in &output.exports {
+        let dir = out_dir.join(&export.dir);
+        write_tree_atomic(&dir, &export.files)?;
+        written.extend(export.files.iter().map(|(p, _)| dir.join(p)));
     }
     let f = &experiment.file;
     let mut md = String::new();

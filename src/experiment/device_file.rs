@@ -14,10 +14,7 @@ use std::path::{Path, PathBuf};
 /// Where the `file = "…"` of an experiment at `experiment` points: relative to the
 /// experiment file's folder (absolute paths as given).
 pub fn resolve(experiment: &Path, file: &str) -> PathBuf {
-    experiment
-        .parent()
-        .unwrap_or(Path::new(""))
-        .join(file)
+    experiment.parent().unwrap_or(Path::new("")).join(file)
 }
 
 /// Reads and checks the device file at `path`.

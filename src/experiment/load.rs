@@ -13,16 +13,17 @@
 //! here, where callers have always found them.
 
 use super::check::Checker;
+use super::device_file::{load_device_file, resolve};
 use super::diagnostics::parse_structure;
 use super::problem::Report;
 pub use super::problem::{Excerpt, Problem};
-use super::spec::ExperimentFile;
-use super::device_file::{load_device_file, resolve};
 use super::spec::device::overlay::check_complete;
 use super::spec::device::push_model_error;
 pub use super::spec::device::{MAX_D31_PM_PER_V, build_device};
 pub use super::spec::drive::{drive_amplitude, waveform};
 pub use super::spec::grid::{MAX_DIAPHRAGM_NODES, MAX_ORIFICE_NODES};
+use super::spec::{ExperimentFile, WaveformKind};
+use crate::input::waveform_csv::read_waveform_csv;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -85,15 +86,28 @@ pub fn parse(text: &str, path: &Path) -> Result<Experiment, ExperimentError> {
         let device_path = resolve(path, &name);
         match load_device_file(&device_path) {
             Ok(base) => file.device.base = Some(Box::new(base)),
-            Err(ExperimentError::Read { path: tried, source }) => c.push(
+            Err(ExperimentError::Read {
+                path: tried,
+                source,
+            }) => c.push(
                 "device.file",
-                format!("cannot read device file \"{name}\" (tried {}): {source}", tried.display()),
+                format!(
+                    "cannot read device file \"{name}\" (tried {}): {source}",
+                    tried.display()
+                ),
             ),
             // The device file's own problems, with its lines.
             Err(e) => return Err(e),
         }
     }
     file.check(&mut c);
+    if let (WaveformKind::Tabulated, Some(csv)) = (file.drive.waveform, &file.drive.csv) {
+        // The table is read again by the study; reading it here reports its problems
+        // (with the CSV's line) before anything runs.
+        if let Err(e) = read_waveform_csv(&resolve(path, csv)) {
+            c.push("drive.csv", e.to_string());
+        }
+    }
     if c.problems.is_empty() {
         check_complete(&file.device, &mut c);
     }

@@ -35,6 +35,17 @@ pub struct StudyOutput {
     pub report: String,
     /// Physical-regime and numerical warnings.
     pub warnings: Vec<String>,
+    /// Data files beyond the figures (time series, CFD boundary conditions).
+    pub exports: Vec<Export>,
+}
+
+/// A directory of data files a study writes beside its figures, replaced as a whole.
+#[derive(Debug, Clone, Default)]
+pub struct Export {
+    /// The directory, relative to the output directory (`simulate_crook`).
+    pub dir: String,
+    /// Its files: path relative to `dir`, contents.
+    pub files: Vec<(std::path::PathBuf, Vec<u8>)>,
 }
 
 /// A study that could not finish.
@@ -181,7 +192,8 @@ fn simulates_gas(kind: StudyKind) -> Option<bool> {
         | StudyKind::StepResponse
         | StudyKind::HelmholtzThreshold
         | StudyKind::OptimumScaling
-        | StudyKind::FrequencyResponse => Some(true),
+        | StudyKind::FrequencyResponse
+        | StudyKind::Simulate => Some(true),
     }
 }
 

@@ -117,9 +117,9 @@ pub fn plan(experiment: &Experiment, settings: &TraceSettings) -> Result<RunPlan
     };
     let amplitude = drive_amplitude(&f.drive, &device);
     let drive_hz = match (f.drive.waveform, f.drive.frequency) {
-        (WaveformKind::Step, _) => None,
-        (WaveformKind::Sine, None) => Some(f_plate),
-        (WaveformKind::Sine, Some(spec)) => {
+        (WaveformKind::Step | WaveformKind::PulseTrain | WaveformKind::Tabulated, _) => None,
+        (WaveformKind::Sine | WaveformKind::Square | WaveformKind::Burst, None) => Some(f_plate),
+        (WaveformKind::Sine | WaveformKind::Square | WaveformKind::Burst, Some(spec)) => {
             Some(resolve_frequency(&ctx, &device, &f.grid, spec, amplitude)?)
         }
     };

@@ -98,6 +98,7 @@ impl Viewer {
                         quantities: entry.stored.quantities.clone(),
                         report: entry.stored.report.clone(),
                         warnings: vec![],
+                        exports: vec![],
                     },
                 ),
             };

@@ -161,6 +161,7 @@ pub fn hand_output() -> StudyOutput {
         ],
         report: "Hand-made report.".into(),
         warnings: vec!["a hand-made warning".into()],
+        exports: vec![],
     }
 }
 

@@ -4,7 +4,8 @@
 
 use super::{
     CrossingSpec, DemandsSpec, DesignSpec, DeviceSpec, DriveSpec, FrequencyResponseSpec, GridSpec,
-    HelmholtzThresholdSpec, OptimumScalingSpec, PztSizingSpec, ResonanceSpec, StepResponseSpec,
+    HelmholtzThresholdSpec, OptimumScalingSpec, PztSizingSpec, ResonanceSpec, SimulateSpec,
+    StepResponseSpec,
 };
 use crate::experiment::check::Checker;
 use serde::{Deserialize, Serialize};
@@ -54,6 +55,8 @@ pub struct ExperimentFile {
     pub demands: Option<DemandsSpec>,
     /// Parameters of a `design` study (the GP design optimiser).
     pub design: Option<DesignSpec>,
+    /// Parameters of a `simulate` study.
+    pub simulate: Option<SimulateSpec>,
 }
 
 /// The kinds of study.
@@ -80,6 +83,8 @@ pub enum StudyKind {
     Demands,
     /// Design optimisation by geometric programming (Clarabel).
     Design,
+    /// One device, one drive: time series, cycle metrics, CFD export.
+    Simulate,
 }
 
 impl StudyKind {
@@ -95,11 +100,12 @@ impl StudyKind {
             StudyKind::FrequencyResponse => "frequency_response",
             StudyKind::Demands => "demands",
             StudyKind::Design => "design",
+            StudyKind::Simulate => "simulate",
         }
     }
 
     /// Every kind.
-    pub const ALL: [StudyKind; 9] = [
+    pub const ALL: [StudyKind; 10] = [
         StudyKind::Resonance,
         StudyKind::Crossing,
         StudyKind::StepResponse,
@@ -109,6 +115,7 @@ impl StudyKind {
         StudyKind::FrequencyResponse,
         StudyKind::Demands,
         StudyKind::Design,
+        StudyKind::Simulate,
     ];
 }
 
@@ -184,7 +191,7 @@ impl ExperimentFile {
     /// Each `[kind]` table the file has checks itself (the structure pass has made
     /// sure it is the one of `kind`).
     fn check_kind_tables(&self, c: &mut Checker<'_>) {
-        let tables: [Option<&dyn KindTable>; 9] = [
+        let tables: [Option<&dyn KindTable>; 10] = [
             self.resonance.as_ref().map(|s| s as _),
             self.crossing.as_ref().map(|s| s as _),
             self.step_response.as_ref().map(|s| s as _),
@@ -194,6 +201,7 @@ impl ExperimentFile {
             self.frequency_response.as_ref().map(|s| s as _),
             self.design.as_ref().map(|s| s as _),
             self.demands.as_ref().map(|s| s as _),
+            self.simulate.as_ref().map(|s| s as _),
         ];
         for table in tables.into_iter().flatten() {
             table.check(self, c);

@@ -30,6 +30,7 @@ pub mod optimum_scaling;
 pub mod pzt_sizing;
 pub mod range;
 pub mod resonance;
+pub mod simulate;
 pub mod step_response;
 
 pub use crossing::{CrossingParameter, CrossingSpec, IncompressibleModel};
@@ -48,4 +49,5 @@ pub use optimum_scaling::OptimumScalingSpec;
 pub use pzt_sizing::{DeflectionMetric, DriveConstraint, PztSizingSpec, SizingSearch};
 pub use range::RangeSpec;
 pub use resonance::ResonanceSpec;
+pub use simulate::SimulateSpec;
 pub use step_response::StepResponseSpec;

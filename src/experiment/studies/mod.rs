@@ -21,10 +21,11 @@ pub mod helmholtz_threshold;
 pub mod optimum_scaling;
 pub mod pzt_sizing;
 pub mod resonance;
+pub mod simulate;
 pub mod step_response;
 
 use crate::experiment::spec::{ExperimentFile, StudyKind};
-use crate::experiment::{Context, StudyError, StudyOutput};
+use crate::experiment::{Context, Export, StudyError, StudyOutput};
 use crate::figure::Figure;
 use crate::output::results::Quantity;
 use serde::Serialize;
@@ -60,6 +61,11 @@ pub trait Study {
 
     /// Numerical and physical warnings about the result.
     fn warnings(_file: &ExperimentFile, _spec: &Self::Spec, _result: &Self::Result) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// Data files beyond the figures (none for most kinds).
+    fn exports(_file: &ExperimentFile, _spec: &Self::Spec, _result: &Self::Result) -> Vec<Export> {
         Vec::new()
     }
 }
@@ -149,6 +155,7 @@ pub fn output<S: Study>(file: &ExperimentFile, spec: &S::Spec, result: &S::Resul
         quantities: S::quantities(file, spec, result),
         report: S::report(file, spec, result),
         warnings: S::warnings(file, spec, result),
+        exports: S::exports(file, spec, result),
     }
 }
 
@@ -164,5 +171,6 @@ pub fn run_kind(ctx: &Context<'_>) -> Result<StudyOutput, StudyError> {
         StudyKind::FrequencyResponse => run::<frequency_response::FrequencyResponse>(ctx),
         StudyKind::Demands => run::<demands::Demands>(ctx),
         StudyKind::Design => design::run(ctx),
+        StudyKind::Simulate => run::<simulate::Simulate>(ctx),
     }
 }

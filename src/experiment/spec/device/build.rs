@@ -3,14 +3,14 @@
 //! the loader states in the file's units, and the mapping from the model's parameter
 //! names back to the file's keys for messages.
 
+use super::DeviceSpec;
 use super::overlay::size;
 use super::units::si;
-use super::DeviceSpec;
-use crate::error::{require_positive, ModelError};
+use crate::error::{ModelError, require_positive};
 use crate::experiment::check::Checker;
-use crate::library::gases::{gas_entry, Gas};
-use crate::library::materials::{material, piezoceramic, PiezoProperties};
 use crate::library::LibraryError;
+use crate::library::gases::{Gas, gas_entry};
+use crate::library::materials::{PiezoProperties, material, piezoceramic};
 use crate::model::device::{Device, Diaphragm, Piezo};
 use crate::model::laminate::Material;
 use crate::model::orifice::OrificeGeometry;
@@ -127,7 +127,11 @@ fn elastic(
 
 fn diaphragm_material(e: &DeviceSpec) -> Result<Material, ModelError> {
     let named = match &e.diaphragm_material {
-        Some(name) => Some(material(name).map_err(library("diaphragm_material"))?.material),
+        Some(name) => Some(
+            material(name)
+                .map_err(library("diaphragm_material"))?
+                .material,
+        ),
         None => None,
     };
     Ok(elastic(
@@ -193,8 +197,11 @@ fn gas(e: &DeviceSpec) -> Result<Gas, ModelError> {
     t.temperature = e.gas_temperature_k.unwrap_or(t.temperature);
     t.gamma = e.gas_gamma.unwrap_or(t.gamma);
     if e.gas.is_none()
-        && let (Some(p), Some(rho), Some(temp)) =
-            (e.gas_pressure_pa, e.gas_density_kg_per_m3, e.gas_temperature_k)
+        && let (Some(p), Some(rho), Some(temp)) = (
+            e.gas_pressure_pa,
+            e.gas_density_kg_per_m3,
+            e.gas_temperature_k,
+        )
     {
         t.specific_gas_constant = p / (rho * temp);
     }
@@ -313,8 +320,8 @@ fn field_of(name: &str) -> (String, f64) {
 mod tests {
     use super::*;
     use crate::experiment::device_file::parse_device_file;
-    use crate::experiment::spec::device::overlay::{preset_path, preset_text};
     use crate::experiment::spec::device::Preset;
+    use crate::experiment::spec::device::overlay::{preset_path, preset_text};
     use std::path::Path;
 
     fn bits(d: &Device) -> Vec<u64> {

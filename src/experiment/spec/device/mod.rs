@@ -22,7 +22,7 @@ pub mod build;
 pub mod overlay;
 pub mod units;
 
-pub use build::{build_device, device_extras, push_model_error, DeviceExtras};
+pub use build::{DeviceExtras, build_device, device_extras, push_model_error};
 
 use crate::experiment::check::Checker;
 use serde::{Deserialize, Serialize};
@@ -167,13 +167,19 @@ impl DeviceSpec {
             ("diaphragm_radius_mm", d.diaphragm_radius_mm),
             ("diaphragm_thickness_um", d.diaphragm_thickness_um),
             ("piezo_thickness_um", d.piezo_thickness_um),
-            ("diaphragm_youngs_modulus_gpa", d.diaphragm_youngs_modulus_gpa),
+            (
+                "diaphragm_youngs_modulus_gpa",
+                d.diaphragm_youngs_modulus_gpa,
+            ),
             ("diaphragm_density_kg_per_m3", d.diaphragm_density_kg_per_m3),
             ("piezo_youngs_modulus_gpa", d.piezo_youngs_modulus_gpa),
             ("piezo_density_kg_per_m3", d.piezo_density_kg_per_m3),
             ("gas_pressure_pa", d.gas_pressure_pa),
             ("gas_density_kg_per_m3", d.gas_density_kg_per_m3),
-            ("gas_kinematic_viscosity_mm2_per_s", d.gas_kinematic_viscosity_mm2_per_s),
+            (
+                "gas_kinematic_viscosity_mm2_per_s",
+                d.gas_kinematic_viscosity_mm2_per_s,
+            ),
             ("gas_mean_free_path_um", d.gas_mean_free_path_um),
             ("gas_temperature_k", d.gas_temperature_k),
         ] {
@@ -207,7 +213,10 @@ impl DeviceSpec {
             if let Some(v) = v
                 && !(v.is_finite() && v > -1.0 && v < 0.5)
             {
-                c.push(f(name), format!("is {v}; must be in (-1, 0.5) (an isotropic solid)"));
+                c.push(
+                    f(name),
+                    format!("is {v}; must be in (-1, 0.5) (an isotropic solid)"),
+                );
             }
         }
         c.within(
@@ -227,12 +236,18 @@ impl DeviceSpec {
         if let Some(v) = d.piezo_loss_tangent
             && !(v.is_finite() && (0.0..1.0).contains(&v))
         {
-            c.push(f("piezo_loss_tangent"), format!("is {v}; must be in [0, 1)"));
+            c.push(
+                f("piezo_loss_tangent"),
+                format!("is {v}; must be in [0, 1)"),
+            );
         }
         if let Some(v) = d.gas_gamma
             && !(v.is_finite() && v >= 1.0)
         {
-            c.push(f("gas_gamma"), format!("is {v}; must be a finite number >= 1 (c_p >= c_v)"));
+            c.push(
+                f("gas_gamma"),
+                format!("is {v}; must be a finite number >= 1 (c_p >= c_v)"),
+            );
         }
         overlay::check_names(self, c, prefix);
     }

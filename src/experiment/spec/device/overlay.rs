@@ -101,7 +101,10 @@ impl DeviceSpec {
             piezo_radius_mm: pick(&t.piezo_radius_mm, &b.piezo_radius_mm),
             piezo_thickness_um: pick(&t.piezo_thickness_um, &b.piezo_thickness_um),
             piezo_material: pick(&t.piezo_material, &b.piezo_material),
-            piezo_youngs_modulus_gpa: pick(&t.piezo_youngs_modulus_gpa, &pzt.piezo_youngs_modulus_gpa),
+            piezo_youngs_modulus_gpa: pick(
+                &t.piezo_youngs_modulus_gpa,
+                &pzt.piezo_youngs_modulus_gpa,
+            ),
             piezo_poisson_ratio: pick(&t.piezo_poisson_ratio, &pzt.piezo_poisson_ratio),
             piezo_density_kg_per_m3: pick(&t.piezo_density_kg_per_m3, &pzt.piezo_density_kg_per_m3),
             d31_pm_per_v: pick(&t.d31_pm_per_v, &pzt.d31_pm_per_v),
@@ -190,10 +193,22 @@ pub fn check_complete(d: &DeviceSpec, c: &mut Checker<'_>) {
     }
     let mut missing = vec![];
     for (key, abs, g_key) in [
-        ("diaphragm_radius_mm", e.diaphragm_radius_mm, "diaphragm_radius"),
-        ("diaphragm_thickness_um", e.diaphragm_thickness_um, "diaphragm_thickness"),
+        (
+            "diaphragm_radius_mm",
+            e.diaphragm_radius_mm,
+            "diaphragm_radius",
+        ),
+        (
+            "diaphragm_thickness_um",
+            e.diaphragm_thickness_um,
+            "diaphragm_thickness",
+        ),
         ("piezo_radius_mm", e.piezo_radius_mm, "piezo_radius"),
-        ("piezo_thickness_um", e.piezo_thickness_um, "piezo_thickness"),
+        (
+            "piezo_thickness_um",
+            e.piezo_thickness_um,
+            "piezo_thickness",
+        ),
         ("cavity_height_mm", e.cavity_height_mm, "cavity_height"),
         ("orifice_radius_mm", e.orifice_radius_mm, "orifice_radius"),
         ("orifice_length_mm", e.orifice_length_mm, "orifice_length"),

@@ -1,0 +1,122 @@
+//! The `simulate` report: the device as built (materials, gas, PZT constants), the
+//! run (Δt, length, periodic state), the cycle metrics with Holman et al.'s verdict,
+//! and where the data files are.
+
+use super::SimulateResult;
+use super::exports::SERIES_HEADER;
+use crate::analysis::cycle::AXISYMMETRIC_FORMATION_CONSTANT;
+use crate::experiment::spec::{ExperimentFile, SimulateSpec};
+use crate::experiment::studies::common::sig;
+use std::fmt::Write;
+
+/// The Markdown section.
+pub fn report(f: &ExperimentFile, spec: &SimulateSpec, r: &SimulateResult) -> String {
+    let d = &r.device;
+    let x = &r.extras;
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "**Device** {}: R_d = {} mm, t_d = {} µm (E = {} GPa, ν = {}, ρ = {} kg/m³); PZT R_p = {} mm, \
+         t_p = {} µm (E = {} GPa, ν = {}, |d31| = {} pm/V, ε₃₃ᵀ/ε₀ = {}, tan δ = {}); H = {} mm; \
+         orifice R_o = {} mm, l = {} mm; d = {} N·s/m³. Gas: P_a = {} Pa, ρ_a = {} kg/m³, ν = {} mm²/s, \
+         T = {} K, γ = {} (isothermal cavity, the paper's). Plate mode 1 {} Hz; Helmholtz {} Hz.\n",
+        d.name,
+        sig(d.diaphragm.radius * 1e3, 4),
+        sig(d.diaphragm.thickness * 1e6, 4),
+        sig(d.diaphragm.material.youngs_modulus * 1e-9, 4),
+        sig(d.diaphragm.material.poisson_ratio, 3),
+        sig(d.diaphragm.material.density, 4),
+        sig(d.piezo.radius * 1e3, 4),
+        sig(d.piezo.thickness * 1e6, 4),
+        sig(d.piezo.material.youngs_modulus * 1e-9, 4),
+        sig(d.piezo.material.poisson_ratio, 3),
+        sig(d.piezo.d31 * 1e12, 4),
+        sig(x.piezo.relative_permittivity_free, 4),
+        sig(x.piezo.loss_tangent, 3),
+        sig(d.cavity_height * 1e3, 4),
+        sig(d.orifice.radius * 1e3, 4),
+        sig(d.orifice.length * 1e3, 4),
+        sig(d.diaphragm.damping, 4),
+        sig(d.air.ambient_pressure, 6),
+        sig(d.air.ambient_density, 4),
+        sig(d.air.kinematic_viscosity * 1e6, 4),
+        sig(x.gas.thermo.temperature, 5),
+        sig(x.gas.thermo.gamma, 4),
+        sig(r.plate_hz, 4),
+        r.helmholtz_hz.map_or("—".into(), |h| sig(h, 4)),
+    );
+    let _ = writeln!(
+        md,
+        "**Run** {} V{}, Δt = {} µs, {} steps{}{}.\n",
+        sig(r.amplitude_v, 4),
+        r.frequency_hz
+            .map_or(String::new(), |hz| format!(" at {} Hz", sig(hz, 5))),
+        sig(r.dt_s * 1e6, 4),
+        r.run.steps,
+        if r.run.cycles > 0 {
+            format!(" ({} periods)", r.run.cycles)
+        } else {
+            String::new()
+        },
+        match (r.run.converged, r.last_change) {
+            (Some(true), Some(c)) => format!(
+                "; periodic: peak Ū changed by {} over the last period (tolerance {})",
+                sig(c, 2),
+                sig(spec.periodic_tolerance, 2)
+            ),
+            (Some(false), _) => format!(
+                "; **not periodic** within {} periods (tolerance {})",
+                spec.max_cycles,
+                sig(spec.periodic_tolerance, 2)
+            ),
+            (None, Some(c)) => format!("; the last period's peak Ū changed by {}", sig(c, 2)),
+            _ => String::new(),
+        }
+    );
+    if let Some(m) = &r.metrics {
+        let _ = writeln!(
+            md,
+            "**Last period** peak Ū = {} m/s, min {} m/s, RMS {} m/s; momentum flux ρ⟨Ū²⟩ = {} Pa{}; \
+             stroke length L₀ = {} mm, L₀/D = {}; Re = U₀D/ν = {}, S = √(ωD²/ν) = {}; \
+             1/Sr = Re/S² = {} {} K = {} (Holman et al. 2005, round orifice): **{}**.\n",
+            sig(m.peak_velocity, 4),
+            sig(m.min_velocity, 4),
+            sig(m.rms_velocity, 4),
+            sig(m.momentum_flux_per_area, 4),
+            r.momentum_flux_per_area_profile
+                .map_or(String::new(), |p| format!(
+                    " (ρ⟨u²⟩ from the outlet profile: {} Pa)",
+                    sig(p, 4)
+                )),
+            sig(m.stroke_length * 1e3, 4),
+            sig(m.stroke_ratio, 4),
+            sig(m.reynolds, 4),
+            sig(m.stokes, 4),
+            sig(m.inverse_strouhal, 4),
+            if m.jet_forms { ">" } else { "≤" },
+            AXISYMMETRIC_FORMATION_CONSTANT,
+            if m.jet_forms {
+                "a jet forms"
+            } else {
+                "no jet forms (the vortex ring is re-ingested)"
+            },
+        );
+    }
+    let _ = writeln!(
+        md,
+        "**Data** `{id}/time_series.csv` (columns `{SERIES_HEADER}`){}.",
+        if spec.cfd_export {
+            format!(
+                "; `{id}/cfd/`: the last period at {} samples as OpenFOAM `uniformFixedValue` (Ū(t)) and \
+                 `timeVaryingMappedFixedValue` boundaryData (u(r, t)) for patch `{}`, and as CSV (README, \"CFD boundary conditions\")",
+                spec.cfd_samples,
+                spec.cfd_patch,
+                id = f.id
+            )
+        } else {
+            String::new()
+        },
+        id = f.id
+    );
+    md
+}
