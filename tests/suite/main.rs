@@ -18,6 +18,7 @@ mod plate;
 mod record;
 mod regime;
 mod robustness;
+mod simulate;
 mod snapshots;
 mod studies_a;
 mod studies_b;
