@@ -61,33 +61,12 @@ pub fn compute(ctx: &Context<'_>, spec: &SimulateSpec) -> Result<SimulateResult,
     )
     .ok();
     let dr = &f.drive;
-    let table = match (&dr.waveform, &dr.csv) {
-        (WaveformKind::Tabulated, Some(csv)) => {
-            let path = crate::experiment::device_file::resolve(&ctx.experiment.path, csv);
-            let t = read_waveform_csv(&path).map_err(|e| ctx.analysis_error(e.to_string()))?;
-            Some(Arc::new(t))
-        }
-        _ => None,
-    };
-    let amplitude = match &table {
-        Some(t) => t.volts().iter().fold(0.0f64, |m, v| m.max(v.abs())),
-        None => drive_amplitude(dr, &device),
-    };
-    let frequency_hz = match dr.waveform {
-        WaveformKind::Sine | WaveformKind::Square | WaveformKind::Burst => {
-            Some(match dr.frequency {
-                Some(spec) => resolve_frequency(ctx, &device, &f.grid, spec, amplitude)?,
-                None => plate_hz,
-            })
-        }
-        _ => None,
-    };
-    let period_s = match dr.waveform {
-        WaveformKind::Sine | WaveformKind::Square => frequency_hz.map(|hz| 1.0 / hz),
-        WaveformKind::Burst => dr.burst_period_ms.map(|ms| ms * 1e-3),
-        WaveformKind::PulseTrain => dr.pulse_period_us.map(|us| us * 1e-6),
-        _ => None,
-    };
+    let Drive {
+        table,
+        amplitude,
+        frequency_hz,
+        period_s,
+    } = resolve_drive(ctx, &device, plate_hz)?;
     // The fastest time scale the drive imposes sets Δt: the sine's period, the pulse
     // period, or plate mode 1 for a step or a table.
     let resolved = frequency_hz
@@ -139,6 +118,53 @@ pub fn compute(ctx: &Context<'_>, spec: &SimulateSpec) -> Result<SimulateResult,
         momentum_flux_per_area_profile: flux,
         last_change,
         cfd,
+    })
+}
+
+/// The drive as the run needs it: the table of a tabulated drive, the amplitude
+/// (peak |V| of a table), the sine's frequency and the repetition period.
+struct Drive {
+    table: Option<Arc<crate::model::drive::WaveformTable>>,
+    amplitude: f64,
+    frequency_hz: Option<f64>,
+    period_s: Option<f64>,
+}
+
+fn resolve_drive(ctx: &Context<'_>, device: &Device, plate_hz: f64) -> Result<Drive, StudyError> {
+    let f = &ctx.experiment.file;
+    let dr = &f.drive;
+    let table = match (&dr.waveform, &dr.csv) {
+        (WaveformKind::Tabulated, Some(csv)) => {
+            let path = crate::experiment::device_file::resolve(&ctx.experiment.path, csv);
+            let t = read_waveform_csv(&path).map_err(|e| ctx.analysis_error(e.to_string()))?;
+            Some(Arc::new(t))
+        }
+        _ => None,
+    };
+    let amplitude = match &table {
+        Some(t) => t.volts().iter().fold(0.0f64, |m, v| m.max(v.abs())),
+        None => drive_amplitude(dr, device),
+    };
+    let frequency_hz = match dr.waveform {
+        WaveformKind::Sine | WaveformKind::Square | WaveformKind::Burst => {
+            Some(match dr.frequency {
+                Some(spec) => resolve_frequency(ctx, device, &f.grid, spec, amplitude)?,
+                None => plate_hz,
+            })
+        }
+        _ => None,
+    };
+    let period_s = match dr.waveform {
+        WaveformKind::Sine | WaveformKind::Square => frequency_hz.map(|hz| 1.0 / hz),
+        WaveformKind::Burst => dr.burst_period_ms.map(|ms| ms * 1e-3),
+        WaveformKind::PulseTrain => dr.pulse_period_us.map(|us| us * 1e-6),
+        _ => None,
+    };
+    Ok(Drive {
+        table,
+        amplitude,
+        frequency_hz,
+        period_s,
     })
 }
 

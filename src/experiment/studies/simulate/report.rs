@@ -11,9 +11,18 @@ use std::fmt::Write;
 
 /// The Markdown section.
 pub fn report(f: &ExperimentFile, spec: &SimulateSpec, r: &SimulateResult) -> String {
+    let mut md = String::new();
+    device_paragraph(&mut md, r);
+    run_paragraph(&mut md, spec, r);
+    metrics_paragraph(&mut md, r);
+    data_paragraph(&mut md, f, spec);
+    md
+}
+
+/// The device as built.
+fn device_paragraph(md: &mut String, r: &SimulateResult) {
     let d = &r.device;
     let x = &r.extras;
-    let mut md = String::new();
     let _ = writeln!(
         md,
         "**Device** {}: R_d = {} mm, t_d = {} µm (E = {} GPa, ν = {}, ρ = {} kg/m³); PZT R_p = {} mm, \
@@ -45,6 +54,10 @@ pub fn report(f: &ExperimentFile, spec: &SimulateSpec, r: &SimulateResult) -> St
         sig(r.plate_hz, 4),
         r.helmholtz_hz.map_or("—".into(), |h| sig(h, 4)),
     );
+}
+
+/// Δt, length and periodic state.
+fn run_paragraph(md: &mut String, spec: &SimulateSpec, r: &SimulateResult) {
     let _ = writeln!(
         md,
         "**Run** {} V{}, Δt = {} µs, {} steps{}{}.\n",
@@ -73,6 +86,10 @@ pub fn report(f: &ExperimentFile, spec: &SimulateSpec, r: &SimulateResult) -> St
             _ => String::new(),
         }
     );
+}
+
+/// The last period's metrics and Holman et al.'s verdict.
+fn metrics_paragraph(md: &mut String, r: &SimulateResult) {
     if let Some(m) = &r.metrics {
         let _ = writeln!(
             md,
@@ -102,6 +119,10 @@ pub fn report(f: &ExperimentFile, spec: &SimulateSpec, r: &SimulateResult) -> St
             },
         );
     }
+}
+
+/// Where the data files are.
+fn data_paragraph(md: &mut String, f: &ExperimentFile, spec: &SimulateSpec) {
     let _ = writeln!(
         md,
         "**Data** `{id}/time_series.csv` (columns `{SERIES_HEADER}`){}.",
@@ -118,5 +139,4 @@ pub fn report(f: &ExperimentFile, spec: &SimulateSpec, r: &SimulateResult) -> St
         },
         id = f.id
     );
-    md
 }

@@ -74,7 +74,7 @@ struct Decimated {
 
 impl Decimated {
     fn push(&mut self, index: u64, s: &Sample) {
-        if index % self.stride != 0 {
+        if !index.is_multiple_of(self.stride) {
             return;
         }
         self.samples.push(*s);
@@ -135,7 +135,7 @@ pub fn run(
             for i in 1..=n {
                 let s = *actuator.step(drive)?;
                 series.push(i, &s);
-                if i % 10_000 == 0 && cancelled() {
+                if i.is_multiple_of(10_000) && cancelled() {
                     break;
                 }
             }
@@ -150,6 +150,31 @@ pub fn run(
             max,
         } => (steps, max, Some(PeakSettling::new(tolerance))),
     };
+    let index = run_cycles(
+        actuator,
+        drive,
+        (period_steps, max_cycles, settling),
+        cfd_samples,
+        cancelled,
+        &mut series,
+        &mut out,
+    )?;
+    out.steps = index;
+    out.series = series.samples;
+    Ok(out)
+}
+
+/// Whole periods of `period_steps` steps, at most `max_cycles`, stopping early when
+/// `settling` is met; returns the steps taken.
+fn run_cycles(
+    actuator: &mut Actuator,
+    drive: &Waveform,
+    (period_steps, max_cycles, settling): (u64, u32, Option<PeakSettling>),
+    cfd_samples: usize,
+    cancelled: &dyn Fn() -> bool,
+    series: &mut Decimated,
+    out: &mut Run,
+) -> Result<u64, ModelError> {
     let mut settling = settling;
     let exports = export_steps(period_steps, cfd_samples);
     let mut index = 0u64;
@@ -189,7 +214,5 @@ pub fn run(
     if settling.is_some() && out.converged.is_none() {
         out.converged = Some(false);
     }
-    out.steps = index;
-    out.series = series.samples;
-    Ok(out)
+    Ok(index)
 }
