@@ -6,6 +6,7 @@
 //! binary, the viewer and the snapshot tests decide where results go.
 
 pub mod check;
+pub mod device_file;
 pub mod diagnostics;
 pub mod estimate;
 pub mod load;
@@ -35,6 +36,17 @@ pub struct StudyOutput {
     pub report: String,
     /// Physical-regime and numerical warnings.
     pub warnings: Vec<String>,
+    /// Data files beyond the figures (time series, CFD boundary conditions).
+    pub exports: Vec<Export>,
+}
+
+/// A directory of data files a study writes beside its figures, replaced as a whole.
+#[derive(Debug, Clone, Default)]
+pub struct Export {
+    /// The directory, relative to the output directory (`simulate_crook`).
+    pub dir: String,
+    /// Its files: path relative to `dir`, contents.
+    pub files: Vec<(std::path::PathBuf, Vec<u8>)>,
 }
 
 /// A study that could not finish.
@@ -199,7 +211,8 @@ fn simulates_gas(f: &spec::ExperimentFile) -> Option<bool> {
         | StudyKind::StepResponse
         | StudyKind::HelmholtzThreshold
         | StudyKind::OptimumScaling
-        | StudyKind::FrequencyResponse => Some(true),
+        | StudyKind::FrequencyResponse
+        | StudyKind::Simulate => Some(true),
         // A tolerance study of a design's optimum does not run the file's device.
         StudyKind::Tolerance => match &f.tolerance {
             Some(t) if t.design_file.is_some() => None,

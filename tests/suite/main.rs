@@ -21,6 +21,7 @@ mod plate;
 mod record;
 mod regime;
 mod robustness;
+mod simulate;
 mod snapshots;
 mod studies_a;
 mod studies_b;

@@ -4,8 +4,8 @@
 
 use super::{
     CrossingSpec, DemandsSpec, DesignSpec, DeviceSpec, DriveSpec, FrequencyResponseSpec, GridSpec,
-    HelmholtzThresholdSpec, OptimumScalingSpec, PztSizingSpec, ResonanceSpec, StepResponseSpec,
-    ToleranceSpec,
+    HelmholtzThresholdSpec, OptimumScalingSpec, PztSizingSpec, ResonanceSpec, SimulateSpec,
+    StepResponseSpec, ToleranceSpec,
 };
 use crate::experiment::check::Checker;
 use serde::{Deserialize, Serialize};
@@ -66,6 +66,8 @@ pub struct ExperimentFile {
     pub design: Option<DesignSpec>,
     /// Parameters of a `tolerance` study (fabrication tolerances and yield).
     pub tolerance: Option<ToleranceSpec>,
+    /// Parameters of a `simulate` study.
+    pub simulate: Option<SimulateSpec>,
 }
 
 /// The kinds of study.
@@ -94,6 +96,8 @@ pub enum StudyKind {
     Design,
     /// Fabrication tolerances: yield with its confidence interval, Sobol indices.
     Tolerance,
+    /// One device, one drive: time series, cycle metrics, CFD export.
+    Simulate,
 }
 
 impl StudyKind {
@@ -110,6 +114,7 @@ impl StudyKind {
             StudyKind::Demands => "demands",
             StudyKind::Design => "design",
             StudyKind::Tolerance => "tolerance",
+            StudyKind::Simulate => "simulate",
         }
     }
 
@@ -125,6 +130,7 @@ impl StudyKind {
         StudyKind::Demands,
         StudyKind::Design,
         StudyKind::Tolerance,
+        StudyKind::Simulate,
     ];
 }
 
@@ -173,7 +179,7 @@ impl ExperimentFile {
         {
             c.push("max_steps", "is 0; must be an integer >= 1");
         }
-        self.device.check(c);
+        self.device.check(c, "device.");
         self.drive.check(c);
         self.grid.check(c);
         for (i, r) in f.references.iter().enumerate() {
@@ -216,6 +222,7 @@ impl ExperimentFile {
             self.design.as_ref().map(|s| s as _),
             self.demands.as_ref().map(|s| s as _),
             self.tolerance.as_ref().map(|s| s as _),
+            self.simulate.as_ref().map(|s| s as _),
         ];
         for table in tables.into_iter().flatten() {
             table.check(self, c);

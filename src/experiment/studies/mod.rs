@@ -23,12 +23,13 @@ pub mod helmholtz_threshold;
 pub mod optimum_scaling;
 pub mod pzt_sizing;
 pub mod resonance;
+pub mod simulate;
 pub mod step_response;
 pub mod tolerance;
 
 use crate::experiment::estimate::Estimate;
 use crate::experiment::spec::{ExperimentFile, StudyKind};
-use crate::experiment::{Context, StudyError, StudyOutput};
+use crate::experiment::{Context, Export, StudyError, StudyOutput};
 use crate::figure::Figure;
 use crate::model::device::Device;
 use crate::output::results::Quantity;
@@ -70,6 +71,11 @@ pub trait Study {
 
     /// Numerical and physical warnings about the result.
     fn warnings(_file: &ExperimentFile, _spec: &Self::Spec, _result: &Self::Result) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// Data files beyond the figures (none for most kinds).
+    fn exports(_file: &ExperimentFile, _spec: &Self::Spec, _result: &Self::Result) -> Vec<Export> {
         Vec::new()
     }
 }
@@ -168,6 +174,7 @@ pub fn output<S: Study>(file: &ExperimentFile, spec: &S::Spec, result: &S::Resul
         quantities: S::quantities(file, spec, result),
         report: S::report(file, spec, result),
         warnings: S::warnings(file, spec, result),
+        exports: S::exports(file, spec, result),
     }
 }
 
@@ -184,6 +191,7 @@ pub fn run_kind(ctx: &Context<'_>) -> Result<StudyOutput, StudyError> {
         StudyKind::Demands => run::<demands::Demands>(ctx),
         StudyKind::Design => design::run(ctx),
         StudyKind::Tolerance => run::<tolerance::Tolerance>(ctx),
+        StudyKind::Simulate => run::<simulate::Simulate>(ctx),
     }
 }
 
@@ -210,5 +218,6 @@ pub fn estimate_kind(file: &ExperimentFile, device: &Device) -> Option<Estimate>
         StudyKind::Demands => estimate::<demands::Demands>(file, device),
         StudyKind::Design => design::estimate(file, device),
         StudyKind::Tolerance => estimate::<tolerance::Tolerance>(file, device),
+        StudyKind::Simulate => estimate::<simulate::Simulate>(file, device),
     }
 }
