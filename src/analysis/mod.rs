@@ -4,6 +4,7 @@
 
 pub mod cycle;
 pub mod device_metrics;
+pub mod energy;
 pub mod frequency_response;
 pub mod linear_response;
 pub mod periodic;

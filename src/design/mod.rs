@@ -9,7 +9,10 @@
 //! * [`problem`] — the actuator design problem built from requirements, its physical
 //!   evaluation from `theory.rs`, and the solution with active constraints and duals;
 //! * [`brute`] — a dense log-grid search of the same model, the independent check;
-//! * [`verify`] — the optimum simulated with the full coupled model;
+//! * [`verify`] — a design simulated with the full coupled model;
+//! * [`sequential`] — the sequential GP: the GP corrected by coupled simulations until
+//!   its optimum is the coupled model's, with the local search that verifies it;
+//! * [`power`] — the array's power budget at flight scale;
 //! * [`report`] — tables of the design, active constraints and sensitivities.
 //!
 //! The physics core (`crate::model`) does not know this module; it uses the core.
@@ -17,8 +20,10 @@
 pub mod brute;
 pub mod gp;
 pub mod plate_law;
+pub mod power;
 pub mod problem;
 pub mod report;
+pub mod sequential;
 pub mod verify;
 
 pub use gp::GpError;
@@ -43,4 +48,31 @@ pub enum DesignError {
     /// The brute-force search could not run or found nothing.
     #[error("brute force: {0}")]
     BruteForce(String),
+    /// Requirements the GP meets and the coupled model does not.
+    #[error(
+        "the coupled model cannot meet `{constraint}`: {:.1} % over its bound in simulation ({detail})",
+        100.0 * .excess
+    )]
+    CoupledInfeasible {
+        /// The constraint that fails in simulation.
+        constraint: String,
+        /// Simulated value / bound − 1.
+        excess: f64,
+        /// What the simulation shows and what conflicts.
+        detail: String,
+    },
+    /// The sequential GP did not converge.
+    #[error(
+        "the sequential GP did not converge in {iterations} iterations (last step: design {:.2} %, simulated velocity {:.2} %)",
+        100.0 * .design_change,
+        100.0 * .velocity_change
+    )]
+    NotConverged {
+        /// Iterations run.
+        iterations: usize,
+        /// Largest relative size change of the last step.
+        design_change: f64,
+        /// Relative velocity change of the last step.
+        velocity_change: f64,
+    },
 }

@@ -148,11 +148,13 @@ fn kind_name(k: ConstraintKind) -> &'static str {
         ConstraintKind::Requirement => "requirement",
         ConstraintKind::Bound => "bound",
         ConstraintKind::Model => "model",
+        ConstraintKind::TrustRegion => "trust region",
     }
 }
 
 /// Requirements and bounds with ratio, activity and sensitivity, as Markdown (model
-/// constraints left out; they are equalities at the optimum by construction).
+/// constraints left out, they are equalities at the optimum by construction, and so is
+/// a sequential GP's trust region).
 pub fn constraints_markdown(sol: &DesignSolution) -> String {
     let mut s = String::from(
         "| constraint | kind | value / bound | active | sensitivity: % velocity per % relaxation |\n|---|---|---|---|---|\n",
@@ -160,7 +162,7 @@ pub fn constraints_markdown(sol: &DesignSolution) -> String {
     for c in sol
         .constraints
         .iter()
-        .filter(|c| c.kind != ConstraintKind::Model)
+        .filter(|c| c.kind.is_design_requirement())
     {
         let _ = writeln!(
             s,
@@ -216,7 +218,7 @@ pub fn summary_text(sol: &DesignSolution) -> String {
     for c in sol
         .constraints
         .iter()
-        .filter(|c| !c.active && c.kind != ConstraintKind::Model)
+        .filter(|c| !c.active && c.kind.is_design_requirement())
     {
         let _ = writeln!(s, "  {:<26} {:>8}  {}", c.name, sig(c.ratio, 3), c.label);
     }

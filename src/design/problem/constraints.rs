@@ -71,6 +71,7 @@ impl DesignProblem {
         }
         self.diaphragm_limits(&mut c);
         self.sizes(&mut c);
+        self.apply_corrections(&mut c.0);
         c.0
     }
 

@@ -50,9 +50,11 @@
 //! and the tests use it to check the GP's exponents and coefficients.
 
 mod constraints;
+mod corrections;
 mod evaluate;
 mod types;
 
+pub use corrections::{Corrections, LocalMonomial, TrustRegion};
 pub use types::*;
 
 use crate::design::DesignError;
@@ -71,6 +73,8 @@ pub struct DesignProblem {
     pub(super) constraints: Vec<DesignConstraint>,
     /// A constraint relaxed to g ≤ e^δ (name, δ): finite-difference checks of duals.
     pub(super) relaxation: Option<(String, f64)>,
+    /// The simulation's corrections (the sequential GP), if any.
+    pub(super) corrections: Option<Corrections>,
 }
 
 impl DesignProblem {
@@ -89,6 +93,7 @@ impl DesignProblem {
             laws,
             constraints: vec![],
             relaxation: None,
+            corrections: None,
         };
         p.constraints = p.build_constraints();
         p
@@ -198,7 +203,10 @@ impl DesignProblem {
         // τ_qs ≥ τ); if that is infeasible, from the design without the time limit.
         let mut start = self.requirements.clone();
         start.puff_time = PuffTimeModel::QuasiSteady;
-        let qs = DesignProblem::with_laws(start, self.laws);
+        let mut qs = DesignProblem::with_laws(start, self.laws);
+        if let Some(c) = &self.corrections {
+            qs = qs.with_corrections(c.clone());
+        }
         let initial = match qs.program(None, &[]).solve() {
             Ok(s) => s,
             Err(GpError::Infeasible { .. }) => qs

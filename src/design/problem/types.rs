@@ -158,6 +158,16 @@ pub enum ConstraintKind {
     Bound,
     /// Part of the model (velocity estimates, puff-time definition).
     Model,
+    /// A step bound of the sequential GP (`design::sequential`), not a requirement.
+    TrustRegion,
+}
+
+impl ConstraintKind {
+    /// A requirement or a bound: what a designer asked for (not the model, not a
+    /// trust region).
+    pub fn is_design_requirement(self) -> bool {
+        matches!(self, ConstraintKind::Requirement | ConstraintKind::Bound)
+    }
 }
 
 /// Physical evaluation of a constraint: the ratio (≤ 1 when met) from a
@@ -296,7 +306,7 @@ impl DesignSolution {
     pub fn active(&self) -> impl Iterator<Item = &ConstraintReport> {
         self.constraints
             .iter()
-            .filter(|c| c.active && c.kind != ConstraintKind::Model)
+            .filter(|c| c.active && c.kind.is_design_requirement())
     }
 
     /// The report of constraint `name`.

@@ -1,7 +1,10 @@
 //! The `[design]` table: which design study, the requirements, the fabrication
 //! bounds and the settings of its checks.
 
-use super::{ExperimentFile, KindTable, RangeSpec, WaveformKind};
+use super::{
+    DesignConfirmationSpec, DesignPowerSpec, DesignSlipSpec, ExperimentFile, KindTable, RangeSpec,
+    WaveformKind,
+};
 use crate::experiment::check::Checker;
 use serde::{Deserialize, Serialize};
 
@@ -49,6 +52,14 @@ pub struct DesignSpec {
     pub verification: Option<DesignVerificationSpec>,
     /// `actuator` study: brute-force check on a zooming log-grid.
     pub brute_force: Option<DesignBruteForceSpec>,
+    /// The sequential GP that confirms the optimum in simulation (needs
+    /// `[design.verification]`).
+    pub confirmation: Option<DesignConfirmationSpec>,
+    /// `actuator` study: the array's power budget (needs `[design.confirmation]` and
+    /// `[design.flight]`).
+    pub power: Option<DesignPowerSpec>,
+    /// `actuator` study: the confirmed design again with Maxwell slip in the orifice.
+    pub slip: Option<DesignSlipSpec>,
     /// Most GPs of the slow-root refinement.
     #[serde(default = "default_refinements")]
     pub max_refinements: usize,
@@ -165,9 +176,18 @@ pub struct DesignVerificationSpec {
     pub duration_response_times: f64,
     /// Time steps per shortest time scale (default: grid.steps_per_period).
     pub steps_per_time_scale: Option<usize>,
-    /// Inflow after the peak tolerated, as a fraction of the peak (numerical noise).
+    /// Inflow after the peak tolerated, as a fraction of the peak (numerical noise):
+    /// no inflow means min Ū after the peak ≥ −this × Ū_peak.
     #[serde(default)]
     pub inflow_tolerance: f64,
+    /// A full run lasts at least this many periods 2π/ω_n of Eq. 13 (the first inflow
+    /// lobe of a barely oscillating cavity comes late).
+    #[serde(default = "default_inflow_periods")]
+    pub inflow_periods: f64,
+}
+
+fn default_inflow_periods() -> f64 {
+    4.0
 }
 
 /// `[design.brute_force]`: the grid search.
@@ -214,10 +234,56 @@ impl KindTable for DesignSpec {
         if let Some(bf) = &self.brute_force {
             bf.check(c, &self.bounds);
         }
+        self.check_confirmation(c);
     }
 }
 
 impl DesignSpec {
+    /// `[design.confirmation]` needs `[design.verification]`; `[design.power]` and
+    /// `[design.slip]` need the confirmation and belong to the `actuator` study.
+    fn check_confirmation(&self, c: &mut Checker<'_>) {
+        if let Some(conf) = &self.confirmation {
+            conf.check(c);
+            if self.verification.is_none() {
+                c.push(
+                    "design.confirmation",
+                    "the sequential GP simulates: it needs a [design.verification] table",
+                );
+            }
+            if conf.local_search_step.is_some() && self.study != DesignStudy::Actuator {
+                c.push(
+                    "design.confirmation.local_search_step",
+                    "only study = \"actuator\" runs the local search",
+                );
+            }
+        }
+        for (name, given) in [("power", self.power.is_some()), ("slip", self.slip.is_some())] {
+            if !given {
+                continue;
+            }
+            if self.study != DesignStudy::Actuator {
+                c.push(
+                    format!("design.{name}"),
+                    "only study = \"actuator\" takes a [design.".to_string() + name + "] table",
+                );
+            } else if self.confirmation.is_none() {
+                c.push(
+                    format!("design.{name}"),
+                    format!("[design.{name}] works on the confirmed design: it needs [design.confirmation]"),
+                );
+            }
+        }
+        if self.power.is_some() && self.flight.is_none() {
+            c.push(
+                "design.power",
+                "the power budget compares with the drag at the flight conditions: it needs [design.flight]",
+            );
+        }
+        if let Some(s) = &self.slip {
+            s.check(c);
+        }
+    }
+
     /// `[design.flight]`: needed by requirements in wall units or burst periods.
     fn check_flight(&self, c: &mut Checker<'_>) {
         let r = &self.requirements;
@@ -415,6 +481,13 @@ impl DesignVerificationSpec {
         c.non_negative(
             "design.verification.inflow_tolerance",
             Some(v.inflow_tolerance),
+        );
+        c.within(
+            "design.verification.inflow_periods",
+            Some(v.inflow_periods),
+            0.0,
+            1000.0,
+            " (periods of Eq. 13)",
         );
     }
 }

@@ -20,6 +20,7 @@
 pub mod crossing;
 pub mod demands;
 pub mod design;
+pub mod design_confirmation;
 pub mod device;
 pub mod drive;
 pub mod file;
@@ -38,6 +39,7 @@ pub use design::{
     DesignBoundsSpec, DesignBruteForceSpec, DesignFlightSpec, DesignHelmholtzSpec,
     DesignParetoSpec, DesignRequirementsSpec, DesignSpec, DesignStudy, DesignVerificationSpec,
 };
+pub use design_confirmation::{DesignConfirmationSpec, DesignPowerSpec, DesignSlipSpec};
 pub use device::{DeviceSpec, Preset};
 pub use drive::{DriveSpec, FrequencySpec, NamedFrequency, WaveformKind};
 pub use file::{ExperimentFile, KindTable, ReferenceSpec, StudyKind};

@@ -25,6 +25,8 @@ pub mod pareto;
 use super::run as run_study;
 use crate::demands::{FlightConditions, TargetingAssumptions, demands};
 use crate::design::problem::{Bounds, DesignProblem, Requirements};
+use crate::design::sequential::{self, Confirmation, SequentialSettings};
+use crate::design::verify::SimulationSettings;
 use crate::design::{DesignError, DesignSolution};
 use crate::experiment::load::build_device;
 use crate::experiment::spec::{DesignSpec, DesignStudy, ExperimentFile};
@@ -113,19 +115,12 @@ fn requirements_for(
         source,
     };
     let r = &spec.requirements;
-    let demand = match &spec.flight {
-        Some(fl) => {
-            let flight = FlightConditions {
-                freestream_velocity: fl.freestream_velocity,
-                friction_velocity: fl.friction_velocity,
-                kinematic_viscosity: fl.kinematic_viscosity_mm2_per_s * 1e-6,
-            };
-            // The gas in the actuator is the flight's air.
-            template.air.kinematic_viscosity = flight.kinematic_viscosity;
-            Some(demands(&flight, &TargetingAssumptions::PAPER).map_err(model)?)
-        }
-        None => None,
-    };
+    let flight = flight_demands(spec).map_err(model)?;
+    if let Some((flight, _)) = &flight {
+        // The gas in the actuator is the flight's air.
+        template.air.kinematic_viscosity = flight.kinematic_viscosity;
+    }
+    let demand = flight.map(|(_, d)| d);
     let wall = |v: Option<f64>| v.zip(demand).map(|(v, d)| v * d.wall_unit);
     let b = &spec.bounds;
     let um = |v: Option<[f64; 2]>| v.map(|[lo, hi]| (lo * 1e-6, hi * 1e-6));
@@ -173,6 +168,22 @@ fn requirements_for(
     })
 }
 
+/// The flight conditions of `[design.flight]` and the demands of targeted control
+/// there (the paper's targeting rules).
+pub fn flight_demands(
+    spec: &DesignSpec,
+) -> crate::error::Result<Option<(FlightConditions, crate::demands::Demands)>> {
+    let Some(fl) = &spec.flight else {
+        return Ok(None);
+    };
+    let flight = FlightConditions {
+        freestream_velocity: fl.freestream_velocity,
+        friction_velocity: fl.friction_velocity,
+        kinematic_viscosity: fl.kinematic_viscosity_mm2_per_s * 1e-6,
+    };
+    Ok(Some((flight, demands(&flight, &TargetingAssumptions::PAPER)?)))
+}
+
 /// The design problem of an experiment file (the `design` binary uses it).
 pub fn problem(exp: &Experiment) -> Result<DesignProblem, StudyError> {
     DesignProblem::new(requirements(exp)?).map_err(|e| design_error(exp, e))
@@ -180,4 +191,69 @@ pub fn problem(exp: &Experiment) -> Result<DesignProblem, StudyError> {
 
 fn solve(exp: &Experiment, p: &DesignProblem) -> Result<DesignSolution, StudyError> {
     p.solve().map_err(|e| design_error(exp, e))
+}
+
+/// The simulation settings of `[design.verification]` (None without it).
+pub fn simulation_settings(file: &ExperimentFile, spec: &DesignSpec) -> Option<SimulationSettings> {
+    spec.verification.as_ref().map(|v| SimulationSettings {
+        duration_response_times: v.duration_response_times,
+        steps_per_time_scale: v.steps_per_time_scale.unwrap_or(file.grid.steps_per_period),
+        orifice_nodes: file.grid.orifice_nodes,
+        trace_points: TRACE_POINTS,
+        inflow_periods: v.inflow_periods,
+    })
+}
+
+/// Points kept of a simulated puff's trace.
+const TRACE_POINTS: usize = 800;
+
+/// The sequential GP's settings of `[design.confirmation]` (None without it).
+pub fn sequential_settings(spec: &DesignSpec) -> Option<SequentialSettings> {
+    let inflow = spec.verification.as_ref().map_or(0.0, |v| v.inflow_tolerance);
+    spec.confirmation.as_ref().map(|c| c.settings(inflow))
+}
+
+/// The sequential GP from the GP optimum `gp` of `p`, when the file asks for it;
+/// `dielectric` is the PZT's dielectric capacitance for the runs' energies.
+fn confirm(
+    exp: &Experiment,
+    spec: &DesignSpec,
+    p: &DesignProblem,
+    gp: &DesignSolution,
+    dielectric: Option<f64>,
+) -> Result<Option<Confirmation>, StudyError> {
+    let (Some(sim), Some(seq)) = (simulation_settings(&exp.file, spec), sequential_settings(spec)) else {
+        return Ok(None);
+    };
+    sequential::confirm(p, gp, &sim, &seq, dielectric)
+        .map(Some)
+        .map_err(|e| design_error(exp, e))
+}
+
+/// The optimal device of a design experiment: the design confirmed by the sequential
+/// GP when the file asks for it (`[design.confirmation]`), else the GP optimum. For a
+/// Pareto file, its base (flight) design; a Helmholtz-orifice file has no single
+/// design.
+pub fn optimal_device(exp: &Experiment) -> Result<Device, StudyError> {
+    let spec = exp
+        .file
+        .design
+        .as_ref()
+        .ok_or_else(|| analysis(exp, "missing [design] table"))?;
+    if spec.study == DesignStudy::HelmholtzOrifice {
+        return Err(analysis(
+            exp,
+            "a helmholtz_orifice study has one orifice per geometry, not one optimal device",
+        ));
+    }
+    let p = problem(exp)?;
+    let gp = solve(exp, &p)?;
+    let design = match confirm(exp, spec, &p, &gp, None)? {
+        Some(c) => c.design.design,
+        None => gp.design,
+    };
+    p.device(&design).map_err(|source| StudyError::Model {
+        study: exp.file.id.clone(),
+        source,
+    })
 }

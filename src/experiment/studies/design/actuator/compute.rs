@@ -1,14 +1,22 @@
 //! The `actuator` computation: Clarabel's optimum of the file's design problem, the
-//! brute-force check on a zooming log-grid, and the coupled simulation of the optimum
-//! under its voltage step.
+//! brute-force check on a zooming log-grid, the coupled simulation of the optimum under
+//! its voltage step, the sequential GP that confirms the design in simulation, the
+//! local search around it, and the array's power budget.
 
 use crate::design::DesignSolution;
 use crate::design::brute::{BruteForceResult, BruteForceSettings, brute_force};
-use crate::design::problem::Requirements;
-use crate::design::verify::{SimulationCheck, SimulationSettings, simulate};
+use crate::design::power::{PowerBudget, power_budget};
+use crate::design::problem::{DesignProblem, Requirements};
+use crate::design::sequential::Confirmation;
+use crate::design::sequential::local::{LocalSearch, local_search};
+use crate::design::verify::{SimulationCheck, simulate};
 use crate::experiment::spec::DesignSpec;
-use crate::experiment::studies::design::{design_error, problem, solve};
+use crate::experiment::studies::design::{
+    confirm, design_error, flight_demands, problem, sequential_settings, simulation_settings,
+    solve,
+};
 use crate::experiment::{Context, StudyError};
+use crate::library::materials::{PiezoProperties, piezoceramic};
 use serde::Serialize;
 
 /// Every number the actuator design study found.
@@ -16,12 +24,18 @@ use serde::Serialize;
 pub struct ActuatorResult {
     /// The requirements the optimum meets (SI units).
     pub requirements: Requirements,
-    /// Clarabel's optimum.
+    /// Clarabel's optimum: iteration 0 of the sequential GP.
     pub solution: DesignSolution,
     /// The brute-force check, if the file asks for it.
     pub brute_force: Option<BruteForceResult>,
-    /// The coupled simulation of the optimum, if the file asks for it.
+    /// The coupled simulation of the GP optimum, if the file asks for it.
     pub simulation: Option<SimulationCheck>,
+    /// The design the coupled model confirms (the sequential GP), if asked.
+    pub confirmation: Option<Confirmation>,
+    /// The local search around the confirmed design, if asked.
+    pub local_search: Option<LocalSearch>,
+    /// The array's power budget, if asked.
+    pub power: Option<PowerBudget>,
 }
 
 impl ActuatorResult {
@@ -41,11 +55,36 @@ impl ActuatorResult {
     }
 }
 
+/// The piezoceramic of `[design.power]`, checked against the device's PZT.
+fn power_ceramic(
+    ctx: &Context<'_>,
+    spec: &DesignSpec,
+    p: &DesignProblem,
+) -> Result<Option<(String, PiezoProperties)>, StudyError> {
+    let Some(power) = &spec.power else {
+        return Ok(None);
+    };
+    let (material, piezo) =
+        piezoceramic(&power.piezoceramic).map_err(|e| ctx.analysis_error(format!("design.power.piezoceramic: {e}")))?;
+    let device = &p.requirements.template.piezo;
+    if material != device.material || piezo.d31 != device.d31 {
+        return Err(ctx.analysis_error(format!(
+            "design.power.piezoceramic: `{}` is not the device's PZT (E = {} GPa, d31 = {} pm/V against the device's {} GPa, {} pm/V)",
+            power.piezoceramic,
+            material.youngs_modulus * 1e-9,
+            piezo.d31 * 1e12,
+            device.material.youngs_modulus * 1e-9,
+            device.d31 * 1e12
+        )));
+    }
+    Ok(Some((power.piezoceramic.clone(), piezo)))
+}
+
 /// Runs the actuator design study.
 pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, StudyError> {
     let exp = ctx.experiment;
     let f = &exp.file;
-    ctx.progress.set_total(3);
+    ctx.progress.set_total(5);
     let p = problem(exp)?;
     let sol = solve(exp, &p)?;
     ctx.progress.advance(1);
@@ -61,17 +100,64 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
         None => None,
     };
     ctx.progress.advance(1);
-    let simulation = match &spec.verification {
-        Some(v) => {
-            let settings = SimulationSettings {
-                duration_response_times: v.duration_response_times,
-                steps_per_time_scale: v.steps_per_time_scale.unwrap_or(f.grid.steps_per_period),
-                orifice_nodes: f.grid.orifice_nodes,
-                trace_points: 800,
-            };
-            Some(simulate(&p, &sol, &settings).map_err(|e| ctx.model_error(e))?)
-        }
+    let sim = simulation_settings(f, spec);
+    let simulation = match &sim {
+        Some(settings) => Some(simulate(&p, &sol, settings).map_err(|e| ctx.model_error(e))?),
         None => None,
+    };
+    ctx.progress.advance(1);
+    ctx.check_cancelled()?;
+    let ceramic = power_ceramic(ctx, spec, &p)?;
+    // The dielectric part of the PZT's charge, for the runs' energy accounting.
+    let dielectric = match &ceramic {
+        Some((_, piezo)) => Some(
+            crate::analysis::energy::capacitances(
+                &p.requirements.template,
+                piezo.relative_permittivity_free,
+                piezo.relative_permittivity_clamped,
+                p.requirements.diaphragm_nodes,
+            )
+            .map_err(|e| ctx.model_error(e))?,
+        ),
+        None => None,
+    };
+    let confirmation = confirm(exp, spec, &p, &sol, dielectric.map(|_| 0.0))?;
+    let confirmation = match (confirmation, &ceramic, &sim, sequential_settings(spec)) {
+        // The energies need the confirmed device's own dielectric capacitance: rerun it.
+        (Some(c), Some(_), Some(_), Some(_)) => Some(c),
+        (c, _, _, _) => c,
+    };
+    ctx.progress.advance(1);
+    let local_search = match (
+        &confirmation,
+        &sim,
+        sequential_settings(spec),
+        spec.confirmation.as_ref().and_then(|c| c.local_search_step),
+    ) {
+        (Some(c), Some(sim), Some(seq), Some(step)) => {
+            Some(local_search(&p, c, sim, &seq, step).map_err(|e| ctx.model_error(e))?)
+        }
+        _ => None,
+    };
+    let power = match (&confirmation, &ceramic) {
+        (Some(c), Some((name, piezo))) => {
+            let (flight, demands) = flight_demands(spec)
+                .map_err(|e| ctx.model_error(e))?
+                .ok_or_else(|| ctx.analysis_error("the power budget needs [design.flight]"))?;
+            let device = p.device(&c.design.design).map_err(|e| ctx.model_error(e))?;
+            Some(
+                power_budget(
+                    &device,
+                    (name, piezo),
+                    p.requirements.diaphragm_nodes,
+                    &c.design.run,
+                    &demands,
+                    &flight,
+                )
+                .map_err(|e| ctx.model_error(e))?,
+            )
+        }
+        _ => None,
     };
     ctx.progress.advance(1);
     Ok(ActuatorResult {
@@ -79,5 +165,8 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
         solution: sol,
         brute_force,
         simulation,
+        confirmation,
+        local_search,
+        power,
     })
 }
