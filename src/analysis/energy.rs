@@ -91,12 +91,7 @@ pub fn capacitances(
     let p = &device.piezo;
     let disc = |eps: f64| disc_capacitance(eps, p.radius, p.thickness);
     let plate = Plate::new(device.plate_spec(nodes))?;
-    let laterally_clamped = disc(laterally_clamped_permittivity(
-        free_relative_permittivity,
-        p.d31,
-        p.material.youngs_modulus,
-        p.material.poisson_ratio,
-    ));
+    let laterally_clamped = dielectric_capacitance(device, free_relative_permittivity);
     let coupling = coupling_capacitance(&plate)?;
     Ok(Capacitances {
         free: disc(free_relative_permittivity * VACUUM_PERMITTIVITY),
@@ -105,6 +100,20 @@ pub fn capacitances(
         coupling,
         effective: laterally_clamped + coupling,
     })
+}
+
+/// C_p = ε_p·πR_p²/t_p of `device`'s PZT, ε_p the laterally clamped permittivity for
+/// the free relative permittivity ε₃₃ᵀ/ε₀ (module docs), F: the dielectric part of the
+/// charge.
+pub fn dielectric_capacitance(device: &Device, free_relative_permittivity: f64) -> f64 {
+    let p = &device.piezo;
+    let eps = laterally_clamped_permittivity(
+        free_relative_permittivity,
+        p.d31,
+        p.material.youngs_modulus,
+        p.material.poisson_ratio,
+    );
+    disc_capacitance(eps, p.radius, p.thickness)
 }
 
 /// ΘᵀK⁻¹Θ: the charge per volt the plate's static bending adds (module docs), F.
@@ -154,7 +163,12 @@ impl EnergyMeter {
     /// A meter for `device` on `nodes` plate nodes with dielectric capacitance
     /// `dielectric` (C_p, F); `initial_voltage` is the source's voltage from t = 0⁺ on
     /// (a step's amplitude), the run starting from rest and no charge.
-    pub fn new(device: &Device, nodes: usize, dielectric: f64, initial_voltage: f64) -> Result<EnergyMeter> {
+    pub fn new(
+        device: &Device,
+        nodes: usize,
+        dielectric: f64,
+        initial_voltage: f64,
+    ) -> Result<EnergyMeter> {
         let plate = Plate::new(device.plate_spec(nodes))?;
         Ok(EnergyMeter {
             dielectric,

@@ -3,10 +3,18 @@
 //! constraints and their sensitivities, and writes `<out>/<id>.design.json` plus
 //! `<id>.design.csv` and `<id>.constraints.csv`. Infeasible requirements are reported
 //! with the constraints that conflict.
+//!
+//! An `actuator` file with `[design.confirmation]` is then confirmed by the coupled
+//! model (the sequential GP, `microjet::design::sequential`): the binary prints every
+//! iteration, the confirmed design with its simulated velocity and no-inflow margin,
+//! the local search and, with `[design.power]`, the array's power per m² against the
+//! drag power; the JSON holds all of it. Nothing is written when any step fails.
 
 use anyhow::{Context as _, Result};
 use clap::Parser;
-use microjet::design::report;
+use microjet::design::{confirmation_report as confirmed, report};
+use microjet::experiment::spec::DesignStudy;
+use microjet::experiment::studies::design::actuator::{ActuatorResult, compute_result};
 use microjet::experiment::{self, studies};
 use microjet::output::write_atomic;
 use std::path::PathBuf;
@@ -22,6 +30,30 @@ struct Args {
     out: PathBuf,
 }
 
+/// Prints the confirmation, its local search and the power budget.
+fn print_confirmation(
+    problem: &microjet::design::DesignProblem,
+    r: &ActuatorResult,
+    tolerance: f64,
+) {
+    let Some(c) = &r.confirmation else {
+        return;
+    };
+    println!("\nSequential GP with simulation corrections (coupled model):\n");
+    print!("{}", confirmed::iterations_markdown(c));
+    println!();
+    print!("{}", confirmed::corrections_markdown(c));
+    println!();
+    print!("{}", confirmed::confirmation_summary(problem, c));
+    if let Some(l) = &r.local_search {
+        println!("\n{}", confirmed::local_search_sentence(l, tolerance));
+    }
+    if let Some(p) = &r.power {
+        println!("\nThe array's power budget at flight scale:\n");
+        print!("{}", confirmed::power_markdown(p));
+    }
+}
+
 fn main() -> Result<()> {
     let args = Args::parse();
     let exp = experiment::load(&args.file)?;
@@ -30,6 +62,29 @@ fn main() -> Result<()> {
         .solve()
         .with_context(|| format!("{}: no design", args.file.display()))?;
     print!("{}", report::summary_text(&solution));
+    let spec = exp.file.design.as_ref();
+    let confirm =
+        spec.is_some_and(|s| s.study == DesignStudy::Actuator && s.confirmation.is_some());
+    let confirmation = if confirm {
+        let start = std::time::Instant::now();
+        let r = compute_result(&exp).with_context(|| {
+            format!(
+                "{}: the coupled model does not confirm the design",
+                args.file.display()
+            )
+        })?;
+        let tolerance = spec
+            .and_then(|s| s.confirmation.as_ref())
+            .map_or(0.0, |c| c.tolerance);
+        print_confirmation(&problem, &r, tolerance);
+        println!(
+            "\n(actuator study with confirmation: {:.2} s wall)",
+            start.elapsed().as_secs_f64()
+        );
+        Some(r)
+    } else {
+        None
+    };
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let id = &exp.file.id;
@@ -38,6 +93,9 @@ fn main() -> Result<()> {
         "requirements": &problem.requirements,
         "plate_laws": &problem.laws,
         "solution": &solution,
+        "confirmation": confirmation.as_ref().and_then(|r| r.confirmation.as_ref()),
+        "local_search": confirmation.as_ref().and_then(|r| r.local_search.as_ref()),
+        "power": confirmation.as_ref().and_then(|r| r.power.as_ref()),
     }))?;
     let files = [
         (format!("{id}.design.json"), json + "\n"),

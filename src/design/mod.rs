@@ -13,11 +13,14 @@
 //! * [`sequential`] — the sequential GP: the GP corrected by coupled simulations until
 //!   its optimum is the coupled model's, with the local search that verifies it;
 //! * [`power`] — the array's power budget at flight scale;
-//! * [`report`] — tables of the design, active constraints and sensitivities.
+//! * [`report`] — tables of the design, active constraints and sensitivities;
+//! * [`confirmation_report`] — tables of a confirmed design, its local search and the
+//!   power budget.
 //!
 //! The physics core (`crate::model`) does not know this module; it uses the core.
 
 pub mod brute;
+pub mod confirmation_report;
 pub mod gp;
 pub mod plate_law;
 pub mod power;

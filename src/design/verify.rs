@@ -20,7 +20,7 @@
 //! duration ([`Extent::PuffOnly`]) stops once Ū has fallen to Ū_peak/e after its peak,
 //! at least 1.5 × the peak time and two plate periods after the step.
 
-use crate::analysis::energy::{EnergyMeter, EnergyTally};
+use crate::analysis::energy::{EnergyMeter, EnergyTally, dielectric_capacitance};
 use crate::analysis::puff::PuffShape;
 use crate::design::problem::{DesignProblem, DesignSolution, DesignVector, Performance};
 use crate::error::Result;
@@ -160,8 +160,10 @@ pub struct RunOptions {
     pub extent: Extent,
     /// Most points kept in the trace (full runs).
     pub trace_points: usize,
-    /// The PZT's dielectric capacitance C_p (F) for the energies (full runs), if known.
-    pub dielectric_capacitance: Option<f64>,
+    /// The PZT's free relative permittivity ε₃₃ᵀ/ε₀ for the energies (full runs), if
+    /// known: each design's own C_p follows from it
+    /// ([`crate::analysis::energy::dielectric_capacitance`]).
+    pub permittivity: Option<f64>,
 }
 
 /// Simulates design `x` of `problem` under its voltage step on `grid`.
@@ -183,8 +185,11 @@ pub fn run_design(
         start: 0.0,
     };
     let full = options.extent == Extent::Full;
-    let mut meter = match (full, options.dielectric_capacitance) {
-        (true, Some(c)) => Some(EnergyMeter::new(&device, r.diaphragm_nodes, c, voltage)?),
+    let mut meter = match (full, options.permittivity) {
+        (true, Some(eps)) => {
+            let c = dielectric_capacitance(&device, eps);
+            Some(EnergyMeter::new(&device, r.diaphragm_nodes, c, voltage)?)
+        }
         _ => None,
     };
     let damping = device.diaphragm.damping;
@@ -240,7 +245,7 @@ pub fn simulate(
     let options = RunOptions {
         extent: Extent::Full,
         trace_points: settings.trace_points,
-        dielectric_capacitance: None,
+        permittivity: None,
     };
     let run = run_design(problem, &solution.design, &grid, settings, &options)?;
     Ok(SimulationCheck {

@@ -125,7 +125,8 @@ impl DesignProblem {
             c.gp = c.gp.times(&factor);
             let physical = std::mem::replace(&mut c.physical, Box::new(|_, _| 0.0));
             let m = *m;
-            c.physical = Box::new(move |p, x| physical(p, x) * m.eval(&DesignVector::from_slice(x)));
+            c.physical =
+                Box::new(move |p, x| physical(p, x) * m.eval(&DesignVector::from_slice(x)));
             c.gp_exact = false;
             c.label = format!("{} (simulation-corrected)", c.label);
         }
@@ -160,7 +161,10 @@ impl DesignProblem {
                 let (gp, physical) = bound(upper);
                 constraints.push(DesignConstraint {
                     name: format!("trust_region.{name}_{suffix}"),
-                    label: format!("trust region: {name} within e^(±{:.3}) of the iterate", tr.radius),
+                    label: format!(
+                        "trust region: {name} within e^(±{:.3}) of the iterate",
+                        tr.radius
+                    ),
                     kind: ConstraintKind::TrustRegion,
                     gp: gp.into(),
                     equality: false,

@@ -112,7 +112,7 @@ pub(super) fn fit(
     let options = RunOptions {
         extent: Extent::PuffOnly,
         trace_points: 0,
-        dielectric_capacitance: None,
+        permittivity: None,
     };
     let points: Vec<StencilPoint> = jobs
         .par_iter()
@@ -198,7 +198,10 @@ fn inflow_monomial(
         return Ok(LocalMonomial::constant(ratio, *x0));
     }
     let h = s.stencil_step;
-    let free: Vec<usize> = free_sizes(problem).into_iter().filter(|&i| i != RO).collect();
+    let free: Vec<usize> = free_sizes(problem)
+        .into_iter()
+        .filter(|&i| i != RO)
+        .collect();
     let jobs: Vec<(usize, f64)> = free.iter().flat_map(|&i| [(i, h), (i, -h)]).collect();
     let logs: Vec<f64> = jobs
         .par_iter()

@@ -67,7 +67,7 @@ fn margin(
     let options = RunOptions {
         extent: Extent::Full,
         trace_points: 2,
-        dielectric_capacitance: None,
+        permittivity: None,
     };
     counter.add(1);
     let run = run_design(problem, &x, &grid, settings, &options)?;

@@ -84,7 +84,7 @@ pub fn local_search(
     let options = RunOptions {
         extent: Extent::Full,
         trace_points: 2,
-        dielectric_capacitance: None,
+        permittivity: None,
     };
     let results: Vec<Option<f64>> = neighbours
         .par_iter()

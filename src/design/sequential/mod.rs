@@ -51,7 +51,9 @@ use crate::design::problem::{
     ConstraintKind, DESIGN_VARIABLES, DesignProblem, DesignSolution, DesignVector, Performance,
     TrustRegion,
 };
-use crate::design::verify::{Extent, PuffRun, RunOptions, SimulationSettings, TimeGrid, run_design};
+use crate::design::verify::{
+    Extent, PuffRun, RunOptions, SimulationSettings, TimeGrid, run_design,
+};
 use crate::design::{DesignError, GpError};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -155,10 +157,7 @@ pub struct SimulatedRatios {
 impl SimulatedRatios {
     /// The largest ratio (0 without any).
     pub fn worst(&self) -> f64 {
-        self.puff
-            .into_iter()
-            .chain(self.inflow)
-            .fold(0.0, f64::max)
+        self.puff.into_iter().chain(self.inflow).fold(0.0, f64::max)
     }
 }
 
@@ -267,6 +266,8 @@ pub struct Confirmation {
     pub kkt: KktCheck,
     /// Coupled simulations run.
     pub simulations: usize,
+    /// The no-inflow criterion ε it was confirmed with (min Ū after the peak ≥ −ε·Ū_peak).
+    pub inflow_criterion: f64,
 }
 
 impl Confirmation {
@@ -284,7 +285,7 @@ pub fn simulate_design(
     sim: &SimulationSettings,
     s: &SequentialSettings,
     guess: Option<f64>,
-    dielectric: Option<f64>,
+    permittivity: Option<f64>,
     counter: &Counter,
 ) -> crate::error::Result<SimulatedDesign> {
     let performance = problem.evaluate(x)?;
@@ -292,7 +293,7 @@ pub fn simulate_design(
     let options = RunOptions {
         extent: Extent::Full,
         trace_points: sim.trace_points,
-        dielectric_capacitance: dielectric,
+        permittivity,
     };
     counter.add(1);
     let run = run_design(problem, x, &grid, sim, &options)?;
@@ -326,17 +327,17 @@ struct Step {
 }
 
 /// Runs the sequential GP from the GP optimum `gp` of `problem` (module docs).
-/// `dielectric` is the PZT's dielectric capacitance for the energies of the runs.
+/// `permittivity` is the PZT's free relative permittivity ε₃₃ᵀ/ε₀, for the energies of the runs.
 pub fn confirm(
     problem: &DesignProblem,
     gp: &DesignSolution,
     sim: &SimulationSettings,
     s: &SequentialSettings,
-    dielectric: Option<f64>,
+    permittivity: Option<f64>,
 ) -> Result<Confirmation, DesignError> {
     s.validate()?;
     let counter = Counter::default();
-    let mut centre = simulate_design(problem, &gp.design, sim, s, None, dielectric, &counter)?;
+    let mut centre = simulate_design(problem, &gp.design, sim, s, None, permittivity, &counter)?;
     let mut iterations = vec![Iteration::new(0, &centre, gp.gp_velocity, problem)];
     let mut rho = s.trust_radius;
     let mut previous: Option<(DesignVector, [f64; DESIGN_VARIABLES], f64)> = None;
@@ -347,9 +348,23 @@ pub fn confirm(
             .is_some_and(|r| r.ln() > -6.0 * rho - 2.0 * s.stencil_step);
         let fitted = fit::fit(problem, &centre, sim, s, near, &counter)?;
         if let Some((x_prev, g_prev, rho_prev)) = previous {
-            rho = next_radius(rho_prev, (&x_prev, &g_prev), (&centre.design, &fitted.velocity_gradient), s);
+            rho = next_radius(
+                rho_prev,
+                (&x_prev, &g_prev),
+                (&centre.design, &fitted.velocity_gradient),
+                s,
+            );
         }
-        let step = trust_region_step(problem, &centre, &fitted, rho, sim, s, dielectric, &counter)?;
+        let step = trust_region_step(
+            problem,
+            &centre,
+            &fitted,
+            rho,
+            sim,
+            s,
+            permittivity,
+            &counter,
+        )?;
         let last = iterations.last_mut().expect("iteration 0");
         last.corrections = Some(fitted.clone());
         last.trust_radius = Some(step.radius);
@@ -357,7 +372,15 @@ pub fn confirm(
         let Some(candidate) = step.candidate else {
             // No step gains anything: the iterate itself is the fixed point.
             let predicted = centre.run.peak_velocity;
-            return Ok(finish(iterations, centre, step.solution, predicted, (0.0, 0.0), s, &counter));
+            return Ok(finish(
+                iterations,
+                centre,
+                step.solution,
+                predicted,
+                (0.0, 0.0),
+                s,
+                &counter,
+            ));
         };
         let change = relative_change(&centre, &candidate);
         let predicted = step.solution.gp_velocity;
@@ -366,8 +389,20 @@ pub fn confirm(
         let prediction_error = (predicted / candidate.run.peak_velocity).ln().abs();
         let feasible = candidate.ratios(problem).worst() <= 1.0 + s.constraint_tolerance;
         centre = candidate;
-        if change.0 < s.tolerance && change.1 < s.tolerance && prediction_error < s.tolerance && feasible {
-            return Ok(finish(iterations, centre, step.solution, predicted, change, s, &counter));
+        if change.0 < s.tolerance
+            && change.1 < s.tolerance
+            && prediction_error < s.tolerance
+            && feasible
+        {
+            return Ok(finish(
+                iterations,
+                centre,
+                step.solution,
+                predicted,
+                change,
+                s,
+                &counter,
+            ));
         }
         rho = step.radius;
     }
@@ -376,7 +411,9 @@ pub fn confirm(
     Err(DesignError::NotConverged {
         iterations: s.max_iterations,
         design_change: design_change(&before.design, &last.design),
-        velocity_change: (last.simulated_velocity / before.simulated_velocity).ln().abs(),
+        velocity_change: (last.simulated_velocity / before.simulated_velocity)
+            .ln()
+            .abs(),
     })
 }
 
@@ -407,6 +444,7 @@ fn finish(
             passed: dual <= s.kkt_tolerance,
         },
         simulations: counter.get(),
+        inflow_criterion: s.inflow_criterion,
     }
 }
 
@@ -436,7 +474,7 @@ fn trust_region_step(
     rho: f64,
     sim: &SimulationSettings,
     s: &SequentialSettings,
-    dielectric: Option<f64>,
+    permittivity: Option<f64>,
     counter: &Counter,
 ) -> Result<Step, DesignError> {
     let mut rho = rho;
@@ -448,7 +486,15 @@ fn trust_region_step(
             radius: rho,
         };
         let solution = solve_corrected(problem, centre, fitted, Some(region))?;
-        let candidate = simulate_design(problem, &solution.design, sim, s, guess, dielectric, counter)?;
+        let candidate = simulate_design(
+            problem,
+            &solution.design,
+            sim,
+            s,
+            guess,
+            permittivity,
+            counter,
+        )?;
         if acceptable(problem, centre, &candidate, solution.gp_velocity, s) {
             return Ok(Step {
                 solution,
@@ -549,7 +595,8 @@ fn next_radius(
     if squared == 0.0 {
         return rho;
     }
-    let along = |g: &[f64; DESIGN_VARIABLES]| -> f64 { g.iter().zip(&step).map(|(g, s)| g * s).sum() };
+    let along =
+        |g: &[f64; DESIGN_VARIABLES]| -> f64 { g.iter().zip(&step).map(|(g, s)| g * s).sum() };
     let (d_old, d_new) = (along(old.1), along(new.1));
     let curvature = (d_new - d_old) / squared;
     if d_new < 0.0 && curvature < 0.0 {
@@ -565,7 +612,11 @@ fn next_radius(
 
 /// The error of requirements the GP meets and the coupled model does not: the worst
 /// simulated requirement at the iterate and by how much it fails.
-fn coupled_infeasible(problem: &DesignProblem, centre: &SimulatedDesign, conflicts: Option<String>) -> DesignError {
+fn coupled_infeasible(
+    problem: &DesignProblem,
+    centre: &SimulatedDesign,
+    conflicts: Option<String>,
+) -> DesignError {
     let r = centre.ratios(problem);
     let (name, ratio, what) = match (r.puff, r.inflow) {
         (Some(p), i) if p >= i.unwrap_or(0.0) => (
@@ -574,7 +625,10 @@ fn coupled_infeasible(problem: &DesignProblem, centre: &SimulatedDesign, conflic
             format!(
                 "the simulated puff lasts {} µs against the {} µs bound",
                 crate::format::sig(centre.puff_duration() * 1e6, 4),
-                crate::format::sig(problem.requirements.max_response_time.unwrap_or(0.0) * 1e6, 4)
+                crate::format::sig(
+                    problem.requirements.max_response_time.unwrap_or(0.0) * 1e6,
+                    4
+                )
             ),
         ),
         (_, Some(i)) => (
@@ -583,11 +637,18 @@ fn coupled_infeasible(problem: &DesignProblem, centre: &SimulatedDesign, conflic
             format!(
                 "the simulated damping ratio zeta_sim = {} is below zeta_min = {} (the coupled model draws air in above R_o = {} µm)",
                 crate::format::sig(centre.simulated_damping_ratio().unwrap_or(f64::NAN), 4),
-                crate::format::sig(problem.requirements.min_damping_ratio.unwrap_or(f64::NAN), 4),
+                crate::format::sig(
+                    problem.requirements.min_damping_ratio.unwrap_or(f64::NAN),
+                    4
+                ),
                 crate::format::sig(centre.threshold.map_or(f64::NAN, |t| t.radius) * 1e6, 4)
             ),
         ),
-        _ => ("velocity", 1.0, "no step improves the simulated design".into()),
+        _ => (
+            "velocity",
+            1.0,
+            "no step improves the simulated design".into(),
+        ),
     };
     DesignError::CoupledInfeasible {
         constraint: name.into(),

@@ -2,8 +2,7 @@
 //! bounds and the settings of its checks.
 
 use super::{
-    DesignConfirmationSpec, DesignPowerSpec, DesignSlipSpec, ExperimentFile, KindTable, RangeSpec,
-    WaveformKind,
+    DesignConfirmationSpec, DesignPowerSpec, ExperimentFile, KindTable, RangeSpec, WaveformKind,
 };
 use crate::experiment::check::Checker;
 use serde::{Deserialize, Serialize};
@@ -58,8 +57,6 @@ pub struct DesignSpec {
     /// `actuator` study: the array's power budget (needs `[design.confirmation]` and
     /// `[design.flight]`).
     pub power: Option<DesignPowerSpec>,
-    /// `actuator` study: the confirmed design again with Maxwell slip in the orifice.
-    pub slip: Option<DesignSlipSpec>,
     /// Most GPs of the slow-root refinement.
     #[serde(default = "default_refinements")]
     pub max_refinements: usize,
@@ -239,8 +236,8 @@ impl KindTable for DesignSpec {
 }
 
 impl DesignSpec {
-    /// `[design.confirmation]` needs `[design.verification]`; `[design.power]` and
-    /// `[design.slip]` need the confirmation and belong to the `actuator` study.
+    /// `[design.confirmation]` needs `[design.verification]`; `[design.power]` needs the
+    /// confirmation and belongs to the `actuator` study.
     fn check_confirmation(&self, c: &mut Checker<'_>) {
         if let Some(conf) = &self.confirmation {
             conf.check(c);
@@ -257,19 +254,16 @@ impl DesignSpec {
                 );
             }
         }
-        for (name, given) in [("power", self.power.is_some()), ("slip", self.slip.is_some())] {
-            if !given {
-                continue;
-            }
+        if self.power.is_some() {
             if self.study != DesignStudy::Actuator {
                 c.push(
-                    format!("design.{name}"),
-                    "only study = \"actuator\" takes a [design.".to_string() + name + "] table",
+                    "design.power",
+                    "only study = \"actuator\" takes a [design.power] table",
                 );
             } else if self.confirmation.is_none() {
                 c.push(
-                    format!("design.{name}"),
-                    format!("[design.{name}] works on the confirmed design: it needs [design.confirmation]"),
+                    "design.power",
+                    "[design.power] works on the confirmed design: it needs [design.confirmation]",
                 );
             }
         }
@@ -278,9 +272,6 @@ impl DesignSpec {
                 "design.power",
                 "the power budget compares with the drag at the flight conditions: it needs [design.flight]",
             );
-        }
-        if let Some(s) = &self.slip {
-            s.check(c);
         }
     }
 

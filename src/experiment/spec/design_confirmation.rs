@@ -1,7 +1,6 @@
 //! The `[design]` sub-tables of the confirmed design: `[design.confirmation]` (the
 //! sequential GP with simulation corrections, `design::sequential`), `[design.power]`
-//! (the array's power budget) and `[design.slip]` (the orifice with Maxwell slip and
-//! the Knudsen limit it relaxes).
+//! (the array's power budget).
 
 use crate::design::sequential::SequentialSettings;
 use crate::experiment::check::Checker;
@@ -73,7 +72,12 @@ impl DesignConfirmationSpec {
 
     /// Sensible counts and steps.
     pub fn check(&self, c: &mut Checker<'_>) {
-        c.count("design.confirmation.max_iterations", self.max_iterations, 1, 1000);
+        c.count(
+            "design.confirmation.max_iterations",
+            self.max_iterations,
+            1,
+            1000,
+        );
         // (name, value, smallest, largest): relative steps and tolerances.
         for (name, v, min, max) in [
             ("tolerance", self.tolerance, 1e-6, 0.1),
@@ -108,37 +112,4 @@ pub struct DesignPowerSpec {
     /// The library piezoceramic of the device's PZT (its permittivities; its elastic
     /// constants and d31 must be the device's).
     pub piezoceramic: String,
-}
-
-/// `[design.slip]`: the confirmed design again with Maxwell slip in the orifice.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DesignSlipSpec {
-    /// Tangential momentum accommodation coefficient σ, in (0, 1].
-    pub accommodation_coefficient: f64,
-    /// The Knudsen limit with slip (the slip model's validity: 0.1).
-    pub max_knudsen: f64,
-}
-
-impl DesignSlipSpec {
-    /// σ in (0, 1]; Kn_max within the slip regime.
-    pub fn check(&self, c: &mut Checker<'_>) {
-        let s = self.accommodation_coefficient;
-        if !(s > 0.0 && s <= 1.0) {
-            c.push(
-                "design.slip.accommodation_coefficient",
-                format!("is {s}; must be in (0, 1] (1: diffuse reflection)"),
-            );
-        }
-        let k = self.max_knudsen;
-        if !(k > 0.0 && k <= crate::demands::SLIP_KNUDSEN_LIMIT) {
-            c.push(
-                "design.slip.max_knudsen",
-                format!(
-                    "is {k}; must be in (0, {}]: first-order slip holds to Kn = 0.1",
-                    crate::demands::SLIP_KNUDSEN_LIMIT
-                ),
-            );
-        }
-    }
 }

@@ -39,7 +39,7 @@ pub use design::{
     DesignBoundsSpec, DesignBruteForceSpec, DesignFlightSpec, DesignHelmholtzSpec,
     DesignParetoSpec, DesignRequirementsSpec, DesignSpec, DesignStudy, DesignVerificationSpec,
 };
-pub use design_confirmation::{DesignConfirmationSpec, DesignPowerSpec, DesignSlipSpec};
+pub use design_confirmation::{DesignConfirmationSpec, DesignPowerSpec};
 pub use device::{DeviceSpec, Preset};
 pub use drive::{DriveSpec, FrequencySpec, NamedFrequency, WaveformKind};
 pub use file::{ExperimentFile, KindTable, ReferenceSpec, StudyKind};

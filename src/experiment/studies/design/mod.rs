@@ -181,7 +181,10 @@ pub fn flight_demands(
         friction_velocity: fl.friction_velocity,
         kinematic_viscosity: fl.kinematic_viscosity_mm2_per_s * 1e-6,
     };
-    Ok(Some((flight, demands(&flight, &TargetingAssumptions::PAPER)?)))
+    Ok(Some((
+        flight,
+        demands(&flight, &TargetingAssumptions::PAPER)?,
+    )))
 }
 
 /// The design problem of an experiment file (the `design` binary uses it).
@@ -209,23 +212,29 @@ const TRACE_POINTS: usize = 800;
 
 /// The sequential GP's settings of `[design.confirmation]` (None without it).
 pub fn sequential_settings(spec: &DesignSpec) -> Option<SequentialSettings> {
-    let inflow = spec.verification.as_ref().map_or(0.0, |v| v.inflow_tolerance);
+    let inflow = spec
+        .verification
+        .as_ref()
+        .map_or(0.0, |v| v.inflow_tolerance);
     spec.confirmation.as_ref().map(|c| c.settings(inflow))
 }
 
 /// The sequential GP from the GP optimum `gp` of `p`, when the file asks for it;
-/// `dielectric` is the PZT's dielectric capacitance for the runs' energies.
+/// `permittivity` is the PZT's free relative permittivity, for the runs' energies.
 fn confirm(
     exp: &Experiment,
     spec: &DesignSpec,
     p: &DesignProblem,
     gp: &DesignSolution,
-    dielectric: Option<f64>,
+    permittivity: Option<f64>,
 ) -> Result<Option<Confirmation>, StudyError> {
-    let (Some(sim), Some(seq)) = (simulation_settings(&exp.file, spec), sequential_settings(spec)) else {
+    let (Some(sim), Some(seq)) = (
+        simulation_settings(&exp.file, spec),
+        sequential_settings(spec),
+    ) else {
         return Ok(None);
     };
-    sequential::confirm(p, gp, &sim, &seq, dielectric)
+    sequential::confirm(p, gp, &sim, &seq, permittivity)
         .map(Some)
         .map_err(|e| design_error(exp, e))
 }

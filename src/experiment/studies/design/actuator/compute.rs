@@ -12,8 +12,7 @@ use crate::design::sequential::local::{LocalSearch, local_search};
 use crate::design::verify::{SimulationCheck, simulate};
 use crate::experiment::spec::DesignSpec;
 use crate::experiment::studies::design::{
-    confirm, design_error, flight_demands, problem, sequential_settings, simulation_settings,
-    solve,
+    confirm, design_error, flight_demands, problem, sequential_settings, simulation_settings, solve,
 };
 use crate::experiment::{Context, StudyError};
 use crate::library::materials::{PiezoProperties, piezoceramic};
@@ -64,8 +63,8 @@ fn power_ceramic(
     let Some(power) = &spec.power else {
         return Ok(None);
     };
-    let (material, piezo) =
-        piezoceramic(&power.piezoceramic).map_err(|e| ctx.analysis_error(format!("design.power.piezoceramic: {e}")))?;
+    let (material, piezo) = piezoceramic(&power.piezoceramic)
+        .map_err(|e| ctx.analysis_error(format!("design.power.piezoceramic: {e}")))?;
     let device = &p.requirements.template.piezo;
     if material != device.material || piezo.d31 != device.d31 {
         return Err(ctx.analysis_error(format!(
@@ -108,25 +107,11 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
     ctx.progress.advance(1);
     ctx.check_cancelled()?;
     let ceramic = power_ceramic(ctx, spec, &p)?;
-    // The dielectric part of the PZT's charge, for the runs' energy accounting.
-    let dielectric = match &ceramic {
-        Some((_, piezo)) => Some(
-            crate::analysis::energy::capacitances(
-                &p.requirements.template,
-                piezo.relative_permittivity_free,
-                piezo.relative_permittivity_clamped,
-                p.requirements.diaphragm_nodes,
-            )
-            .map_err(|e| ctx.model_error(e))?,
-        ),
-        None => None,
-    };
-    let confirmation = confirm(exp, spec, &p, &sol, dielectric.map(|_| 0.0))?;
-    let confirmation = match (confirmation, &ceramic, &sim, sequential_settings(spec)) {
-        // The energies need the confirmed device's own dielectric capacitance: rerun it.
-        (Some(c), Some(_), Some(_), Some(_)) => Some(c),
-        (c, _, _, _) => c,
-    };
+    // The runs' energies: each design's own C_p from the ceramic's permittivity.
+    let permittivity = ceramic
+        .as_ref()
+        .map(|(_, piezo)| piezo.relative_permittivity_free);
+    let confirmation = confirm(exp, spec, &p, &sol, permittivity)?;
     ctx.progress.advance(1);
     let local_search = match (
         &confirmation,

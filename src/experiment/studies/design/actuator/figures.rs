@@ -159,7 +159,7 @@ impl Drawing {
 fn puff(f: &ExperimentFile, prefix: &str, r: &ActuatorResult, s: &SimulationCheck) -> Figure {
     let sol = &r.solution;
     let bound = r.requirements.max_response_time;
-    let trace: Vec<[f64; 2]> = s.trace.iter().map(|[t, u]| [t * 1e6, *u]).collect();
+    let trace: Vec<[f64; 2]> = s.run.trace.iter().map(|[t, u]| [t * 1e6, *u]).collect();
     let mut panel = Panel::new(
         "",
         Axis::linear("time after the step t (µs)"),
@@ -178,11 +178,11 @@ fn puff(f: &ExperimentFile, prefix: &str, r: &ActuatorResult, s: &SimulationChec
         panel =
             panel.with_marker(value_line(b * 1e6, "response-time bound", 3, "µs").with_color(3));
     }
-    if let Some(t) = s.puff_duration {
+    if let Some(t) = s.run.puff_duration {
         panel = panel.with_marker(
             value_point(
                 t * 1e6,
-                s.peak_velocity / std::f64::consts::E,
+                s.run.peak_velocity / std::f64::consts::E,
                 "U = peak/e at",
                 3,
                 "µs",

@@ -15,3 +15,23 @@ crate::experiment::studies::study_kind! {
     /// The `actuator` design study.
     Actuator: DesignSpec => ActuatorResult, table design, warnings warnings
 }
+
+/// The actuator study's numbers for `experiment` (the `design` binary prints them).
+pub fn compute_result(
+    experiment: &crate::experiment::Experiment,
+) -> Result<ActuatorResult, crate::experiment::StudyError> {
+    let spec = experiment
+        .file
+        .design
+        .as_ref()
+        .filter(|s| s.study == crate::experiment::spec::DesignStudy::Actuator)
+        .ok_or_else(|| crate::experiment::StudyError::Analysis {
+            study: experiment.file.id.clone(),
+            message: "needs a [design] table with study = \"actuator\"".into(),
+        })?;
+    let ctx = crate::experiment::Context {
+        experiment,
+        progress: &crate::experiment::NoProgress,
+    };
+    compute::compute(&ctx, spec)
+}

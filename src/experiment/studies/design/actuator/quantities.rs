@@ -45,20 +45,20 @@ fn prefixed(prefix: &str, r: &ActuatorResult) -> Vec<Quantity> {
     if let Some(s) = &r.simulation {
         let perf = r.solution.performance;
         q.extend([
-            n.q("simulated_peak_m_s", s.peak_velocity, "m/s"),
+            n.q("simulated_peak_m_s", s.run.peak_velocity, "m/s"),
             n.q("simulated_to_estimate_ratio", s.peak_ratio, "-"),
             n.q(
                 "simulated_pressure_jump_ratio",
-                s.max_pressure_jump / perf.pressure_jump,
+                s.run.max_pressure_jump / perf.pressure_jump,
                 "-",
             ),
             n.q(
                 "simulated_min_after_peak_ratio",
-                s.min_velocity_after_peak / s.peak_velocity,
+                s.run.min_velocity_after_peak / s.run.peak_velocity,
                 "-",
             ),
         ]);
-        if let Some(t) = s.puff_duration {
+        if let Some(t) = s.run.puff_duration {
             q.push(n.q("simulated_puff_duration_us", t * 1e6, "µs"));
         }
         if let Some(t) = r.requirements.max_response_time {

@@ -15,7 +15,7 @@ pub fn report(_: &ExperimentFile, spec: &DesignSpec, r: &ActuatorResult) -> Stri
         brute_force(&mut md, bf, r, b);
     }
     if let (Some(v), Some(s)) = (&spec.verification, &r.simulation) {
-        let inflow = s.min_velocity_after_peak < -v.inflow_tolerance * s.peak_velocity;
+        let inflow = s.run.min_velocity_after_peak < -v.inflow_tolerance * s.run.peak_velocity;
         simulated_check(&mut md, r, s, inflow);
     }
     md
@@ -123,21 +123,21 @@ fn simulated_check(md: &mut String, r: &ActuatorResult, s: &SimulationCheck, inf
          This is the paper's caution that the estimates are linear, instantaneous-deflection theory; the ratio is \
          the correction a designer applies to the GP's velocity, and the response-time requirement (which does \
          include tau_d) is met with room to spare.",
-        sig(s.voltage, 3),
-        sig(s.damping, 3),
-        sig(s.dt * 1e9, 3),
-        s.steps,
-        sig(s.peak_velocity, 4),
-        sig(s.peak_time * 1e6, 3),
+        sig(s.run.voltage, 3),
+        sig(s.run.damping, 3),
+        sig(s.run.dt * 1e9, 3),
+        s.run.steps,
+        sig(s.run.peak_velocity, 4),
+        sig(s.run.peak_time * 1e6, 3),
         sig(s.peak_ratio, 3),
         sig(s.gp_estimate, 4),
-        sig(s.min_velocity_after_peak, 3),
-        sig(s.min_velocity_after_peak / s.peak_velocity, 2),
+        sig(s.run.min_velocity_after_peak, 3),
+        sig(s.run.min_velocity_after_peak / s.run.peak_velocity, 2),
         if inflow { "inflow" } else { "no inflow" },
-        s.puff_duration.map_or("—".into(), |t| sig(t * 1e6, 3)),
+        s.run.puff_duration.map_or("—".into(), |t| sig(t * 1e6, 3)),
         bound.map_or("—".into(), |t| sig(t * 1e6, 3)),
-        sig(s.max_pressure_jump, 4),
-        sig(s.max_pressure_jump / perf.pressure_jump, 3),
+        sig(s.run.max_pressure_jump, 4),
+        sig(s.run.max_pressure_jump / perf.pressure_jump, 3),
         sig(perf.diaphragm_response_time * 1e6, 3),
         sig(perf.puff_time_slow_root * 1e6, 3),
         sig(perf.diaphragm_response_time / perf.puff_time_slow_root, 3)
@@ -152,14 +152,14 @@ pub fn warnings(_: &ExperimentFile, spec: &DesignSpec, r: &ActuatorResult) -> Ve
         return warnings;
     };
     let bound = r.requirements.max_response_time;
-    let inflow = s.min_velocity_after_peak < -v.inflow_tolerance * s.peak_velocity;
+    let inflow = s.run.min_velocity_after_peak < -v.inflow_tolerance * s.run.peak_velocity;
     if inflow {
         warnings.push(format!(
             "the simulated optimum draws air in after its peak (min U = {} m/s): Helmholtz oscillation",
-            sig(s.min_velocity_after_peak, 3)
+            sig(s.run.min_velocity_after_peak, 3)
         ));
     }
-    if let (Some(t), Some(b)) = (s.puff_duration, bound)
+    if let (Some(t), Some(b)) = (s.run.puff_duration, bound)
         && t > b
     {
         warnings.push(format!(
