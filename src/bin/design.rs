@@ -44,7 +44,10 @@ fn print_confirmation(
     println!();
     print!("{}", confirmed::corrections_markdown(c));
     println!();
-    print!("{}", confirmed::confirmation_summary(problem, c));
+    print!(
+        "{}",
+        confirmed::confirmation_summary(&problem.requirements, c)
+    );
     if let Some(l) = &r.local_search {
         println!("\n{}", confirmed::local_search_sentence(l, tolerance));
     }

@@ -4,7 +4,7 @@
 //! is built from them, so both show the same numbers.
 
 use crate::design::power::PowerBudget;
-use crate::design::problem::{DESIGN_VARIABLES, DesignProblem, VARIABLE_NAMES};
+use crate::design::problem::{DESIGN_VARIABLES, Requirements, VARIABLE_NAMES};
 use crate::design::sequential::local::LocalSearch;
 use crate::design::sequential::{Confirmation, Iteration};
 use crate::format::sig;
@@ -78,17 +78,16 @@ fn correction_rows(s: &mut String, it: &Iteration) {
 
 /// The confirmed design in a paragraph: the sizes, Ū_GP against Ū_sim, the margins of
 /// the simulated requirements and the convergence.
-pub fn confirmation_summary(problem: &DesignProblem, c: &Confirmation) -> String {
+pub fn confirmation_summary(r: &Requirements, c: &Confirmation) -> String {
     let d = &c.design;
     let x = d.design;
     let gp0 = &c.iterations[0];
     let run = &d.run;
-    let r = &problem.requirements;
     let mut s = String::new();
     let _ = writeln!(
         s,
         "Confirmed design (sequential GP, {} iterations, {} coupled simulations): R_o = {} µm, l = {} µm, H = {} µm, \
-         R_d = {} µm, t_d = {} µm, t_p = {} µm. Simulated peak U = {} m/s ({} % above the GP optimum's simulated {} m/s); \
+         R_d = {} µm, t_d = {} µm, t_p = {} µm. Simulated peak U = {} m/s ({} % against the GP optimum's simulated {} m/s); \
          the corrected model predicts {} m/s there ({} % off) and the uncorrected GP {} m/s.",
         c.iterations.len() - 1,
         c.simulations,

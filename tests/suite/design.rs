@@ -262,26 +262,28 @@ fn simulated_optimum_puffs_without_inflow_within_the_bound() {
         steps_per_time_scale: 200,
         orifice_nodes: 20,
         trace_points: 100,
+        inflow_periods: 4.0,
     };
     let s = simulate(&problem, &sol, &settings).expect("simulation");
     let bound = problem.requirements.max_response_time.expect("bound");
     eprintln!(
         "simulated peak {} m/s at {} us, GP estimate {} m/s, ratio {}; min after peak {} m/s; \
          duration {:?} us (bound {} us)",
-        s.peak_velocity,
-        s.peak_time * 1e6,
+        s.run.peak_velocity,
+        s.run.peak_time * 1e6,
         s.gp_estimate,
         s.peak_ratio,
-        s.min_velocity_after_peak,
-        s.puff_duration.map(|t| t * 1e6),
+        s.run.min_velocity_after_peak,
+        s.run.puff_duration.map(|t| t * 1e6),
         bound * 1e6
     );
     assert!(
-        s.min_velocity_after_peak >= 0.0,
+        s.run.min_velocity_after_peak >= 0.0,
         "inflow after the peak: {} m/s",
-        s.min_velocity_after_peak
+        s.run.min_velocity_after_peak
     );
     let duration = s
+        .run
         .puff_duration
         .expect("the puff ends within the simulation");
     assert!(duration <= bound, "puff {duration:e} s > bound {bound:e} s");

@@ -7,6 +7,7 @@
 
 mod bad_experiments;
 mod cfd;
+mod confirmation;
 mod coupled;
 mod design;
 mod flight_device;

@@ -66,7 +66,7 @@ pub fn local_search(
     let counter = Counter::default();
     let centre = &confirmed.design;
     let free = free_sizes(problem);
-    let neighbours: Vec<DesignVector> = (1..3usize.pow(free.len() as u32))
+    let neighbours: Vec<DesignVector> = (0..3usize.pow(free.len() as u32))
         .map(|mut code| {
             let mut x = centre.design.to_array();
             for &i in &free {

@@ -16,6 +16,14 @@ pub fn figures(f: &ExperimentFile, _: &DesignSpec, r: &ActuatorResult) -> Vec<Fi
     if let Some(s) = &r.simulation {
         figures.push(puff(f, &prefix, r, s));
     }
+    if let Some(c) = &r.confirmation {
+        figures.push(super::confirmation::convergence_figure(
+            &prefix, &f.title, r, c,
+        ));
+    }
+    if let Some(p) = &r.power {
+        figures.push(super::confirmation::power_figure(&prefix, &f.title, p));
+    }
     figures
 }
 

@@ -3,6 +3,7 @@
 //! simulation of the optimum under its voltage step; the design drawn to scale.
 
 mod compute;
+mod confirmation;
 mod figures;
 mod quantities;
 mod report;

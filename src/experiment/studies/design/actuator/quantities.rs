@@ -65,5 +65,6 @@ fn prefixed(prefix: &str, r: &ActuatorResult) -> Vec<Quantity> {
             q.push(n.q("response_time_bound_us", t * 1e6, "µs"));
         }
     }
+    q.extend(super::confirmation::quantities(&n, r));
     q
 }

@@ -18,6 +18,7 @@ pub fn report(_: &ExperimentFile, spec: &DesignSpec, r: &ActuatorResult) -> Stri
         let inflow = s.run.min_velocity_after_peak < -v.inflow_tolerance * s.run.peak_velocity;
         simulated_check(&mut md, r, s, inflow);
     }
+    super::confirmation::report(&mut md, spec, r);
     md
 }
 

@@ -1,0 +1,235 @@
+//! The design the coupled model confirms (issue 9): the sequential GP with simulation
+//! corrections (`microjet::design::sequential`), the local search that verifies it,
+//! the simulated requirements it meets, the errors of requirements only the GP meets,
+//! and the array's power budget (`microjet::design::power`).
+//!
+//! * Flight scale: converges in ≤ 10 iterations; the simulated Ū at the final design is
+//!   within 0.5 % of the corrected model's prediction; no inflow and the puff within the
+//!   burst-time bound on the simulated curve; no feasible neighbour at ±2 % in any
+//!   combination of the sizes faster by more than 0.5 %; the KKT check passes.
+//! * A tighter burst-time bound becomes active in simulation (the GP's own estimate
+//!   leaves it inactive), and a bound the coupled model cannot meet ends with the
+//!   constraint that fails and by how much; so does an iteration limit too small.
+//! * Power: the capacitance against the parallel-plate closed form ε·πR_p²/t_p; the
+//!   simulated supply energy of a step against C_eff·V² (and the stored half).
+
+use microjet::analysis::energy::{VACUUM_PERMITTIVITY, capacitances, disc_capacitance};
+use microjet::experiment::studies::design::actuator::{ActuatorResult, compute_result};
+use microjet::experiment::{self, Experiment};
+use microjet::library::materials::piezoceramic;
+
+use crate::support::{experiment_path, load_experiment};
+
+/// The flight file with `from` replaced by `to`.
+fn flight_variant(from: &str, to: &str) -> Result<Experiment, experiment::ExperimentError> {
+    let path = experiment_path("design_flight.toml");
+    let text = std::fs::read_to_string(&path).expect("file");
+    assert!(text.contains(from), "{from} not in the file");
+    experiment::parse(&text.replace(from, to), &path)
+}
+
+fn flight() -> ActuatorResult {
+    compute_result(&load_experiment("design_flight.toml")).expect("confirmed")
+}
+
+#[test]
+fn flight_design_is_confirmed_and_verified_optimal_by_the_coupled_model() {
+    let r = flight();
+    let c = r.confirmation.as_ref().expect("confirmation");
+    let d = &c.design;
+    let iterations = c.iterations.len() - 1;
+    eprintln!(
+        "{iterations} iterations, {} runs: U_sim {} (GP optimum {}), predicted {}",
+        c.simulations,
+        d.run.peak_velocity,
+        c.iterations[0].simulated_velocity,
+        c.predicted_velocity
+    );
+    assert!((1..=10).contains(&iterations), "{iterations} iterations");
+    let prediction = (c.predicted_velocity / d.run.peak_velocity - 1.0).abs();
+    assert!(prediction < 0.005, "prediction off by {prediction}");
+    // The corrected design is no slower in simulation than the GP optimum.
+    assert!(d.run.peak_velocity >= c.iterations[0].simulated_velocity);
+    // No inflow on the simulated curve (criterion ε = 0 of the file) ...
+    assert!(d.run.min_velocity_after_peak >= -c.inflow_criterion * d.run.peak_velocity);
+    assert!(
+        d.run.min_velocity_after_peak >= 0.0,
+        "{}",
+        d.run.min_velocity_after_peak
+    );
+    // ... and the puff within the burst-time bound.
+    let bound = r.requirements.max_response_time.expect("bound");
+    let puff = d.run.puff_duration.expect("the puff ends in the run");
+    assert!(puff <= bound, "puff {puff:e} s > {bound:e} s");
+    assert!(c.kkt.passed, "{:?}", c.kkt);
+    let l = r.local_search.as_ref().expect("local search");
+    eprintln!(
+        "local search: {} feasible of {}, best gain {}",
+        l.feasible, l.neighbours, l.best_gain
+    );
+    assert_eq!(l.neighbours, 3usize.pow(5) - 1);
+    assert!(
+        l.feasible > 0,
+        "no feasible neighbour: the search shows nothing"
+    );
+    assert!(
+        l.confirms(0.005),
+        "a neighbour is faster by {}",
+        l.best_gain
+    );
+}
+
+#[test]
+fn a_burst_time_bound_the_gp_leaves_inactive_is_met_on_the_simulated_curve() {
+    // 0.075 burst periods = 1.77 µs: the GP optimum's own estimate τ + τ_d meets it
+    // nearly, its simulated puff (2.1 µs) does not.
+    let exp = flight_variant(
+        "max_response_time_burst_periods = 0.25",
+        "max_response_time_burst_periods = 0.075",
+    )
+    .expect("valid");
+    let r = compute_result(&exp).expect("confirmed");
+    let c = r.confirmation.as_ref().expect("confirmation");
+    let bound = r.requirements.max_response_time.expect("bound");
+    let first = c.iterations[0].puff_duration;
+    assert!(
+        first > 1.1 * bound,
+        "the GP optimum already meets it: {first:e} s"
+    );
+    let puff = c.design.puff_duration();
+    assert!(
+        puff <= bound * (1.0 + 1e-3) && puff > 0.99 * bound,
+        "confirmed puff {puff:e} s against {bound:e} s: the simulated bound should be active"
+    );
+    assert!(c.iterations.len() - 1 <= 10);
+    assert!((c.predicted_velocity / c.design.run.peak_velocity - 1.0).abs() < 0.005);
+}
+
+#[test]
+fn requirements_only_the_gp_meets_end_with_the_failing_constraint() {
+    let exp = flight_variant(
+        "max_response_time_burst_periods = 0.25",
+        "max_response_time_burst_periods = 0.065",
+    )
+    .expect("valid");
+    let message = compute_result(&exp)
+        .expect_err("coupled-infeasible")
+        .to_string();
+    eprintln!("{message}");
+    assert!(message.contains("design_flight"), "{message}");
+    assert!(
+        message.contains("the coupled model cannot meet `"),
+        "{message}"
+    );
+    assert!(
+        message.contains("% over its bound in simulation"),
+        "{message}"
+    );
+
+    let exp = flight_variant("tolerance = 0.005", "tolerance = 0.005\nmax_iterations = 1")
+        .expect("valid");
+    let message = compute_result(&exp).expect_err("not converged").to_string();
+    assert!(
+        message.contains("the sequential GP did not converge in 1 iterations"),
+        "{message}"
+    );
+}
+
+/// The `[design.confirmation]` table of the flight file.
+const CONFIRMATION: &str = "[design.confirmation]
+# The sequential GP: the GP optimum corrected by coupled simulations until the coupled model
+# confirms it (design and simulated velocity change by < 0.5 %); then a local search of every
+# neighbour at +-2 % in each free size.
+tolerance = 0.005
+local_search_step = 0.02
+";
+
+/// The `[design.verification]` table of the flight file.
+const VERIFICATION: &str = "[design.verification]
+duration_response_times = 3.0
+# The outlet velocity of Eq. 10 may dip below zero for an instant at the step itself; after the
+# peak any negative value counts as inflow.
+inflow_tolerance = 0.0
+";
+
+#[test]
+fn bad_confirmation_tables_are_named_in_the_file() {
+    let cases = [
+        (
+            "local_search_step = 0.02",
+            "local_search_step = 0.5",
+            "design.confirmation.local_search_step",
+        ),
+        (
+            "tolerance = 0.005",
+            "tolerance = 0.5",
+            "design.confirmation.tolerance",
+        ),
+        (
+            VERIFICATION,
+            "",
+            "`design.confirmation`: the sequential GP simulates: it needs a [design.verification] table",
+        ),
+        (
+            CONFIRMATION,
+            "",
+            "[design.power] works on the confirmed design",
+        ),
+    ];
+    for (from, to, field) in cases {
+        let e = flight_variant(from, to).expect_err("invalid");
+        let message = e.to_string();
+        assert!(message.contains(field), "{from} -> {to}: {message}");
+    }
+    // A ceramic the library does not have, or not the device's PZT: a clear error, no
+    // partial result.
+    for (name, what) in [("pzt_5x", "pzt_5x"), ("pzt_5h", "not the device's PZT")] {
+        let exp = flight_variant(
+            "piezoceramic = \"pzt_5a\"",
+            &format!("piezoceramic = \"{name}\""),
+        )
+        .expect("valid");
+        let message = compute_result(&exp).expect_err("bad ceramic").to_string();
+        assert!(
+            message.contains("design.power.piezoceramic") && message.contains(what),
+            "{message}"
+        );
+    }
+}
+
+#[test]
+fn power_budget_meets_the_parallel_plate_and_step_energy_closed_forms() {
+    let r = flight();
+    let p = r.power.as_ref().expect("power budget");
+    let (_, pzt) = piezoceramic("pzt_5a").expect("library");
+    let c = r.confirmation.as_ref().expect("confirmation");
+    let exp = load_experiment("design_flight.toml");
+    let problem = microjet::experiment::studies::design::problem(&exp).expect("problem");
+    let device = problem.device(&c.design.design).expect("device");
+    let (rp, tp) = (device.piezo.radius, device.piezo.thickness);
+    let free =
+        pzt.relative_permittivity_free * VACUUM_PERMITTIVITY * std::f64::consts::PI * rp * rp / tp;
+    assert!((p.capacitances.free / free - 1.0).abs() < 1e-12);
+    assert!((disc_capacitance(1.0, 2.0, 4.0) - std::f64::consts::PI).abs() < 1e-15);
+    let caps = capacitances(&device, pzt.relative_permittivity_free, None, 20).expect("caps");
+    assert_eq!(
+        caps,
+        capacitances(&device, pzt.relative_permittivity_free, None, 20).unwrap()
+    );
+    assert!(caps.laterally_clamped < caps.effective && caps.effective < caps.free);
+    // A held step, run until the plate has settled: the supply gave C_eff·V², half of
+    // it stored (the run's cavity has vented: its gas work is a small part).
+    let e = p.energy;
+    let settled = (e.supply / p.step_energy - 1.0).abs();
+    eprintln!(
+        "supply {} J, C_eff V^2 {} J ({settled:e})",
+        e.supply, p.step_energy
+    );
+    assert!(settled < 2e-3, "supply / C_eff V^2 - 1 = {settled}");
+    assert!((p.stored_energy / p.step_energy - 0.5).abs() < 1e-15);
+    assert!(e.jet_kinetic > 0.0 && e.jet_kinetic < e.gas_work && e.gas_work < e.piezo_work);
+    assert!(p.fraction > 0.0 && p.fraction < 1e-3, "{}", p.fraction);
+    let tau_w = device.air.ambient_density * 10.0 * 10.0;
+    assert!((p.wall_shear_stress / tau_w - 1.0).abs() < 1e-12);
+    assert!((p.drag_power / (tau_w * 300.0) - 1.0).abs() < 1e-12);
+}
