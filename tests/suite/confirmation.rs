@@ -10,6 +10,8 @@
 //! * A tighter burst-time bound becomes active in simulation (the GP's own estimate
 //!   leaves it inactive), and a bound the coupled model cannot meet ends with the
 //!   constraint that fails and by how much; so does an iteration limit too small.
+//! * The sequential GP's velocity-optimal orifices of the g-scaled devices reproduce
+//!   the numerical optimum of Fig. 7 (its c(g) curve) within 1 %.
 //! * Power: the capacitance against the parallel-plate closed form ε·πR_p²/t_p; the
 //!   simulated supply energy of a step against C_eff·V² (and the stored half).
 
@@ -18,7 +20,7 @@ use microjet::experiment::studies::design::actuator::{ActuatorResult, compute_re
 use microjet::experiment::{self, Experiment};
 use microjet::library::materials::piezoceramic;
 
-use crate::support::{experiment_path, load_experiment};
+use crate::support::{experiment_path, load_experiment, quantity_value, run_study};
 
 /// The flight file with `from` replaced by `to`.
 fn flight_variant(from: &str, to: &str) -> Result<Experiment, experiment::ExperimentError> {
@@ -232,4 +234,39 @@ fn power_budget_meets_the_parallel_plate_and_step_energy_closed_forms() {
     let tau_w = device.air.ambient_density * 10.0 * 10.0;
     assert!((p.wall_shear_stress / tau_w - 1.0).abs() < 1e-12);
     assert!((p.drag_power / (tau_w * 300.0) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn sequential_gp_reproduces_the_numerical_optimum_of_fig7_within_one_percent() {
+    // The c(g) curve two ways: fig7's golden-section search of the simulated peak over
+    // R_o, and the sequential GP from Clarabel's velocity-optimal orifice (Eq. 27).
+    let fig7 = run_study(&load_experiment("fig7_fig8_optimum_scaling.toml"));
+    let design = run_study(&load_experiment("design_helmholtz.toml"));
+    let tags = [
+        ("g1um", "g1p000um"),
+        ("g2p5um", "g2p500um"),
+        ("g6p25um", "g6p250um"),
+        ("g25um", "g25p00um"),
+        ("g62p5um", "g62p50um"),
+        ("g250um", "g250p0um"),
+        ("g625um", "g625p0um"),
+    ];
+    for (fig7_tag, design_tag) in tags {
+        let direct = quantity_value(&fig7, &format!("fig7.correction_factor_{fig7_tag}"));
+        let confirmed = quantity_value(
+            &design,
+            &format!("design.helmholtz.confirmed_correction_factor_{design_tag}"),
+        );
+        let error = (confirmed / direct - 1.0).abs();
+        eprintln!("{fig7_tag}: c = {direct} (Fig. 7), {confirmed} (sequential GP): {error:.2e}");
+        assert!(error < 0.01, "{fig7_tag}: c {confirmed} against {direct}");
+        let iterations = quantity_value(
+            &design,
+            &format!("design.helmholtz.confirmed_iterations_{design_tag}"),
+        );
+        assert!(
+            (1.0..=10.0).contains(&iterations),
+            "{fig7_tag}: {iterations} iterations"
+        );
+    }
 }

@@ -221,7 +221,7 @@ pub fn sequential_settings(spec: &DesignSpec) -> Option<SequentialSettings> {
 
 /// The sequential GP from the GP optimum `gp` of `p`, when the file asks for it;
 /// `permittivity` is the PZT's free relative permittivity, for the runs' energies.
-fn confirm(
+pub(crate) fn confirm(
     exp: &Experiment,
     spec: &DesignSpec,
     p: &DesignProblem,

@@ -1,11 +1,13 @@
 //! The `helmholtz_orifice` computation: for every fixed geometry, the orifice radius
-//! Clarabel picks with and without the Helmholtz limit, and Eqs. 20/32 and 27.
+//! Clarabel picks with and without the Helmholtz limit, and Eqs. 20/32 and 27; with
+//! `[design.confirmation]`, the velocity-optimal orifice the coupled model confirms (the
+//! sequential GP), which is Fig. 7's numerical optimum found by another route.
 
 use crate::design::problem::{Bounds, DesignProblem};
 use crate::experiment::load::build_device;
 use crate::experiment::spec::{DesignSpec, DeviceSpec, Preset};
 use crate::experiment::studies::common::par_map;
-use crate::experiment::studies::design::{design_error, requirements_for, solve};
+use crate::experiment::studies::design::{confirm, design_error, requirements_for, solve};
 use crate::experiment::{Context, StudyError};
 use crate::model::device::Device;
 use crate::theory;
@@ -41,6 +43,23 @@ pub struct HelmholtzRow {
     pub eq20: f64,
     /// Eq. 27.
     pub eq27: f64,
+    /// The velocity-optimal orifice the coupled model confirms (the sequential GP from
+    /// `optimal`, with `[design.confirmation]`): the counterpart of Fig. 7's numerical
+    /// optimum.
+    pub confirmed: Option<ConfirmedOrifice>,
+}
+
+/// The sequential GP's velocity-optimal orifice of one geometry.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ConfirmedOrifice {
+    /// Orifice radius, m.
+    pub radius: f64,
+    /// Its simulated peak velocity, m/s.
+    pub velocity: f64,
+    /// Iterations of the sequential GP.
+    pub iterations: usize,
+    /// Coupled simulations run.
+    pub simulations: usize,
 }
 
 impl HelmholtzOrificeResult {
@@ -158,8 +177,14 @@ fn row(
     let limited = DesignProblem::new(req.clone()).map_err(|e| design_error(exp, e))?;
     let limited = solve(exp, &limited)?;
     req.min_damping_ratio = None;
-    let free = DesignProblem::new(req).map_err(|e| design_error(exp, e))?;
-    let free = solve(exp, &free)?;
+    let problem = DesignProblem::new(req).map_err(|e| design_error(exp, e))?;
+    let free = solve(exp, &problem)?;
+    let confirmed = confirm(exp, spec, &problem, &free, None)?.map(|c| ConfirmedOrifice {
+        radius: c.design.design.orifice_radius,
+        velocity: c.design.run.peak_velocity,
+        iterations: c.iterations.len() - 1,
+        simulations: c.simulations,
+    });
     let v = d.cavity_volume();
     let air = d.air;
     let l = d.orifice.length;
@@ -170,5 +195,6 @@ fn row(
         eq20: theory::helmholtz_threshold_radius(&air, l, v).map_err(|e| ctx.model_error(e))?
             * zeta.powf(-1.0 / 3.0),
         eq27: theory::optimal_orifice_radius(&air, l, v).map_err(|e| ctx.model_error(e))?,
+        confirmed,
     })
 }

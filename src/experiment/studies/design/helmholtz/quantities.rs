@@ -34,6 +34,23 @@ fn prefixed(prefix: &str, r: &HelmholtzOrificeResult) -> Vec<Quantity> {
             row.optimal * 1e6,
             "µm",
         ));
+        if let Some(c) = &row.confirmed {
+            quantities.push(Quantity::new(
+                format!("{prefix}.confirmed_optimal_radius_{tag}_um"),
+                c.radius * 1e6,
+                "µm",
+            ));
+            quantities.push(Quantity::new(
+                format!("{prefix}.confirmed_correction_factor_{tag}"),
+                c.radius / row.eq27,
+                "-",
+            ));
+            quantities.push(Quantity::new(
+                format!("{prefix}.confirmed_iterations_{tag}"),
+                c.iterations as f64,
+                "-",
+            ));
+        }
     }
     let mean_ratio = r.mean_ratio();
     quantities.push(Quantity::new(

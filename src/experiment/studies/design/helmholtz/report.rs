@@ -85,7 +85,39 @@ pub fn report(_: &ExperimentFile, _: &DesignSpec, r: &HelmholtzOrificeResult) ->
         }
         report_md.push_str(&table.to_string());
     }
+    confirmed(&mut report_md, r);
     report_md
+}
+
+/// The velocity-optimal orifices the coupled model confirms (the sequential GP), as
+/// c = R_o / Eq. 27: Fig. 7's curve by another route.
+fn confirmed(md: &mut String, r: &HelmholtzOrificeResult) {
+    if r.rows.iter().all(|row| row.confirmed.is_none()) {
+        return;
+    }
+    md.push_str(
+        "\n**The velocity optimum the coupled model confirms** (sequential GP from Clarabel's velocity-optimal \
+         orifice: simulate, fit U_sim/U_26 and U_sim/U_24 as local monomials in R_o, re-solve within a trust \
+         region, until R_o and U_sim change by < 0.5 %). Its c = R_o / Eq. 27 is the fig7 study's numerical \
+         optimum found by another route (compare with fig7.correction_factor_g*):\n\n\
+         | geometry | Eq. 27 (µm) | confirmed R_o (µm) | c = R_o / Eq. 27 | simulated peak U (m/s) | iterations | simulations |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    for row in &r.rows {
+        let Some(c) = &row.confirmed else { continue };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            row.g_um
+                .map_or("Crook et al.".into(), |g| format!("g = {} µm", sig(g, 4))),
+            sig(row.eq27 * 1e6, 4),
+            sig(c.radius * 1e6, 4),
+            sig(c.radius / row.eq27, 4),
+            sig(c.velocity, 4),
+            c.iterations,
+            c.simulations
+        );
+    }
 }
 
 /// The warning when Clarabel's radii differ from the equations by more than its
