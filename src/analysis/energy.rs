@@ -45,7 +45,7 @@ use crate::model::plate::Plate;
 use std::f64::consts::PI;
 
 /// ε₀, F/m (CODATA 2018).
-pub const VACUUM_PERMITTIVITY: f64 = 8.854_187_8128e-12;
+pub const VACUUM_PERMITTIVITY: f64 = 8.854_187_812_8e-12;
 
 /// Parallel-plate capacitance ε·πR²/t of a disc, F.
 pub fn disc_capacitance(permittivity: f64, radius: f64, thickness: f64) -> f64 {

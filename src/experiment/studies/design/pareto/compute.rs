@@ -1,12 +1,17 @@
 //! The Pareto computation: the flight problem solved once as given and again along two
 //! sweeps, of the response-time bound and of ζ_min (infeasible points kept with their
-//! reason).
+//! reason); with `[design.confirmation]` every feasible point is confirmed by the
+//! coupled model (the sequential GP), points it cannot meet kept with their reason.
 
 use crate::design::problem::{DesignProblem, Requirements};
+use crate::design::sequential::{self, SequentialSettings};
+use crate::design::verify::SimulationSettings;
 use crate::design::{DesignError, DesignSolution, GpError};
 use crate::experiment::spec::DesignSpec;
 use crate::experiment::studies::common::par_map;
-use crate::experiment::studies::design::{SOLVER_RESOLUTION, design_error, requirements, solve};
+use crate::experiment::studies::design::{
+    SOLVER_RESOLUTION, design_error, requirements, sequential_settings, simulation_settings, solve,
+};
 use crate::experiment::{Context, StudyError};
 use serde::Serialize;
 
@@ -38,6 +43,24 @@ pub struct FrontPoint {
     pub solution: Option<DesignSolution>,
     /// Clarabel's infeasibility certificate, in words, when they are not.
     pub infeasible: Option<String>,
+    /// The design the coupled model confirms from the optimum (`[design.confirmation]`).
+    pub confirmed: Option<ConfirmedPoint>,
+    /// Why the sequential GP found none (requirements only the GP meets, or no
+    /// convergence), when it failed.
+    pub unconfirmed: Option<String>,
+}
+
+/// A front point confirmed by the sequential GP.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConfirmedPoint {
+    /// The confirmed sizes.
+    pub design: crate::design::problem::DesignVector,
+    /// Their simulated peak velocity, m/s.
+    pub velocity: f64,
+    /// Iterations of the sequential GP.
+    pub iterations: usize,
+    /// Coupled simulations run.
+    pub simulations: usize,
 }
 
 impl ParetoResult {
@@ -126,16 +149,28 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ParetoResult, Stu
     let times = sweeps.response_time_burst_periods.values();
     let zetas = sweeps.min_damping_ratio.values();
     ctx.progress.set_total((times.len() + zetas.len()) as u64);
+    let sim = simulation_settings(&exp.file, spec);
+    let seq = sequential_settings(spec);
     let run_one = |req: Requirements| -> Result<FrontPoint, StudyError> {
         let problem = DesignProblem::with_laws(req, laws);
         match problem.solve() {
-            Ok(s) => Ok(FrontPoint {
-                solution: Some(s),
-                infeasible: None,
-            }),
+            Ok(s) => {
+                let (confirmed, unconfirmed) = match (&sim, &seq) {
+                    (Some(sim), Some(seq)) => confirm_point(&problem, &s, sim, seq),
+                    _ => (None, None),
+                };
+                Ok(FrontPoint {
+                    solution: Some(s),
+                    infeasible: None,
+                    confirmed,
+                    unconfirmed,
+                })
+            }
             Err(e @ DesignError::Program(GpError::Infeasible { .. })) => Ok(FrontPoint {
                 solution: None,
                 infeasible: Some(e.to_string()),
+                confirmed: None,
+                unconfirmed: None,
             }),
             Err(e) => Err(design_error(exp, e)),
         }
@@ -160,4 +195,26 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ParetoResult, Stu
         zetas,
         zeta_front,
     })
+}
+
+/// The sequential GP from a front point's optimum: the confirmed point, or why there is
+/// none (a point the coupled model cannot meet stays on the GP's front with its reason).
+fn confirm_point(
+    problem: &DesignProblem,
+    gp: &DesignSolution,
+    sim: &SimulationSettings,
+    seq: &SequentialSettings,
+) -> (Option<ConfirmedPoint>, Option<String>) {
+    match sequential::confirm(problem, gp, sim, seq, None) {
+        Ok(c) => (
+            Some(ConfirmedPoint {
+                design: c.design.design,
+                velocity: c.design.run.peak_velocity,
+                iterations: c.iterations.len() - 1,
+                simulations: c.simulations,
+            }),
+            None,
+        ),
+        Err(e) => (None, Some(e.to_string())),
+    }
 }
