@@ -9,6 +9,7 @@ mod bad_experiments;
 mod bounded;
 mod cavity_process;
 mod cfd;
+mod confirmation;
 mod coupled;
 mod coupling_oracle;
 mod design;

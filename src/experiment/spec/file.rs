@@ -119,7 +119,7 @@ impl StudyKind {
     }
 
     /// Every kind.
-    pub const ALL: [StudyKind; 10] = [
+    pub const ALL: [StudyKind; 11] = [
         StudyKind::Resonance,
         StudyKind::Crossing,
         StudyKind::StepResponse,
@@ -211,7 +211,7 @@ impl ExperimentFile {
     /// Each `[kind]` table the file has checks itself (the structure pass has made
     /// sure it is the one of `kind`).
     fn check_kind_tables(&self, c: &mut Checker<'_>) {
-        let tables: [Option<&dyn KindTable>; 10] = [
+        let tables: [Option<&dyn KindTable>; 11] = [
             self.resonance.as_ref().map(|s| s as _),
             self.crossing.as_ref().map(|s| s as _),
             self.step_response.as_ref().map(|s| s as _),

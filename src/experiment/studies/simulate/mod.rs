@@ -39,6 +39,14 @@ impl super::Study for Simulate {
         compute::compute(ctx, spec)
     }
 
+    fn estimate(
+        file: &ExperimentFile,
+        device: &crate::model::device::Device,
+        spec: &SimulateSpec,
+    ) -> crate::experiment::estimate::Estimate {
+        estimate::estimate(file, device, spec)
+    }
+
     fn figures(
         f: &ExperimentFile,
         s: &SimulateSpec,

@@ -76,7 +76,7 @@ fn verification(e: &mut Estimate, file: &ExperimentFile, duration: f64, steps: O
         return;
     };
     let perf = &solution.performance;
-    let Ok(shortest) = shortest_time_scale(&device, perf) else {
+    let Ok((shortest, _helmholtz_period)) = shortest_time_scale(&device, perf) else {
         return;
     };
     let per_scale = steps.unwrap_or(file.grid.steps_per_period).max(1) as f64;
