@@ -185,7 +185,7 @@ impl EnergyMeter {
 
     /// Takes the sample after a step.
     pub fn observe(&mut self, s: &Sample, actuator: &Actuator) {
-        let bending = dot(&self.coupling, actuator.plate().deflection());
+        let bending = dot(&self.coupling, &actuator.plate().deflection());
         let charge = self.dielectric * s.voltage + bending;
         let over = s.cavity_pressure - actuator.device().air.ambient_pressure;
         let (mean_flux, profile_flux) = self.kinetic_fluxes(s, actuator);

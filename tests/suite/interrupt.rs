@@ -337,8 +337,8 @@ fn an_unreadable_results_file_is_set_aside_not_lost() {
 
 const FIG5: &str = include_str!("../../experiments/fig5_step_response.toml");
 
-/// One coupled run of hours (Fig. 5 at one radius for 20 ms, 3.7·10⁹ steps, accepted
-/// with `allow_long_run`): one SIGINT must stop it inside its time loop, within a second,
+/// One coupled run of many minutes (Fig. 5 at one radius for 20 ms at 10⁵ steps per
+/// plate period, 1.8·10⁹ steps, accepted with `allow_long_run`): one SIGINT must stop it inside its time loop, within a second,
 /// and leave nothing of it: no figure, no section, no empty folder, no temporary.
 #[test]
 fn one_interrupt_stops_a_single_long_simulation_within_a_second() {
@@ -347,16 +347,17 @@ fn one_interrupt_stops_a_single_long_simulation_within_a_second() {
         .replace("id = \"fig5\"", "id = \"long\"\nallow_long_run = true")
         .replace("id = \"fig5.", "id = \"long.")
         .replace("[3.8, 5.8, 7.8, 9.8]", "[9.8]")
-        .replace("puff_time_constants = 5.0", "duration_us = 2e4");
+        .replace("puff_time_constants = 5.0", "duration_us = 2e4")
+        .replace("steps_per_period = 200", "steps_per_period = 100000");
     let files = write_experiments(&tmp.path().join("experiments"), &["long"], |_| long.clone());
     let out = tmp.path().join("figures");
     let mut child = spawn(&files, &out);
     // Loading (the modal analysis) takes well under a second; then the run steps.
     std::thread::sleep(Duration::from_millis(2500));
-    assert!(
-        child.try_wait().expect("try_wait").is_none(),
-        "the long run ended on its own"
-    );
+    if let Some(status) = child.try_wait().expect("try_wait") {
+        let (_, stderr) = finish(child);
+        panic!("the long run ended on its own ({status}): {stderr}");
+    }
     let sent = Instant::now();
     let _ = Command::new("kill")
         .arg("-INT")

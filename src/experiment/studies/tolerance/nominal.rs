@@ -96,12 +96,15 @@ pub fn design_nominal(
         steps_per_time_scale,
         orifice_nodes: f.grid.orifice_nodes,
         trace_points: 2,
+        // The puff window of the design's own check before the confirmation's longer
+        // no-inflow window (inflow_periods): the tolerance samples keep their numbers.
+        inflow_periods: 0.0,
     };
     let check = simulate(&p, &sol, &settings).map_err(model)?;
     let run = StepRun {
-        amplitude: check.voltage,
-        dt: check.dt,
-        duration: check.steps as f64 * check.dt,
+        amplitude: check.run.voltage,
+        dt: check.run.dt,
+        duration: check.run.steps as f64 * check.run.dt,
         diaphragm_nodes: f.grid.diaphragm_nodes,
         orifice_nodes: f.grid.orifice_nodes,
     };
