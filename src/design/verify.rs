@@ -234,7 +234,7 @@ pub fn run_design_cancellable(
             m.observe(&s, &actuator);
         }
         if full {
-            if (steps - 1) % stride == 0 {
+            if (steps - 1).is_multiple_of(stride) {
                 samples.push([s.time, s.jet_velocity]);
             }
         } else if shape.duration.is_some()

@@ -23,10 +23,10 @@ use super::spec::device::push_model_error;
 pub use super::spec::device::{MAX_D31_PM_PER_V, build_device};
 pub use super::spec::drive::{drive_amplitude, waveform};
 pub use super::spec::grid::{MAX_DIAPHRAGM_NODES, MAX_ORIFICE_NODES};
-use super::studies::estimate_kind;
-use crate::model::device::Device;
 use super::spec::{ExperimentFile, WaveformKind};
+use super::studies::estimate_kind;
 use crate::input::waveform_csv::read_waveform_csv;
+use crate::model::device::Device;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 

@@ -21,9 +21,10 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &SimulateSpec) -> 
     };
     let f_n = mode.frequency_hz;
     let frequency = match (dr.waveform, dr.frequency) {
-        (WaveformKind::Sine | WaveformKind::Square | WaveformKind::Burst, Some(
-            crate::experiment::spec::FrequencySpec::Hz(hz),
-        )) => Some(hz),
+        (
+            WaveformKind::Sine | WaveformKind::Square | WaveformKind::Burst,
+            Some(crate::experiment::spec::FrequencySpec::Hz(hz)),
+        ) => Some(hz),
         (WaveformKind::Sine | WaveformKind::Square | WaveformKind::Burst, _) => Some(f_n),
         _ => None,
     };
@@ -55,7 +56,12 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &SimulateSpec) -> 
         _ => (0.0, "simulate.duration_ms"),
     };
     e.check_duration(field, duration, &scales);
-    for f in [dt_field, field, "grid.diaphragm_nodes", "grid.orifice_nodes"] {
+    for f in [
+        dt_field,
+        field,
+        "grid.diaphragm_nodes",
+        "grid.orifice_nodes",
+    ] {
         e.driver(f);
     }
     let steps = duration / dt;
@@ -66,7 +72,11 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &SimulateSpec) -> 
         step_seconds(Environment::Coupled, g.diaphragm_nodes, g.orifice_nodes),
     );
     let sample = std::mem::size_of::<Sample>() as f64;
-    e.record("decimated time series", 2.0 * spec.max_points as f64, sample);
+    e.record(
+        "decimated time series",
+        2.0 * spec.max_points as f64,
+        sample,
+    );
     let period_steps = period.map_or(0.0, |t| t / dt);
     e.record("last period at every step (t, Ū)", period_steps, 16.0);
     e.record(

@@ -25,7 +25,9 @@ pub fn figures(f: &ExperimentFile, _: &SimulateSpec, r: &SimulateResult) -> Vec<
             .with_series(line("P_c − P_a", &|i| s[i].cavity_pressure - p_a)),
         Panel::new("diaphragm", time(), Axis::linear("deflection (µm)"))
             .with_series(line("w(0)", &|i| s[i].centre_deflection * 1e6))
-            .with_series(line("w mean (ΔV/πR_d²)", &|i| s[i].mean_deflection * 1e6)),
+            .with_series(line("w mean (ΔV/πR_d²)", &|i| {
+                s[i].mean_deflection * 1e6
+            })),
     ];
     let mut figures = vec![Figure::grid(f.id.clone(), f.title.clone(), (2, 2), panels)];
     if let Some(c) = &r.run.last_cycle

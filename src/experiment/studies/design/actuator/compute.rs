@@ -105,9 +105,9 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
     let sim = simulation_settings(f, spec);
     let stop = || ctx.cancelled();
     let simulation = match &sim {
-        Some(settings) => Some(
-            simulate_cancellable(&p, &sol, settings, &stop).map_err(|e| ctx.model_error(e))?,
-        ),
+        Some(settings) => {
+            Some(simulate_cancellable(&p, &sol, settings, &stop).map_err(|e| ctx.model_error(e))?)
+        }
         None => None,
     };
     ctx.progress.advance(1);
