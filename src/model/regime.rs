@@ -46,6 +46,8 @@ pub struct Conditions {
 
 /// Every regime warning for `device` under `conditions`. Parts that cannot be
 /// computed (an invalid device is reported elsewhere) are skipped.
+// Long (≈85 lines): a flat list of independent checks, one per regime assumption; it
+// reads as the README's table of validity limits.
 pub fn regime_warnings(device: &Device, c: &Conditions) -> Vec<Warning> {
     let mut out = if c.gas { device.warnings() } else { vec![] };
     let plate = Plate::new(device.plate_spec(c.diaphragm_nodes)).ok();

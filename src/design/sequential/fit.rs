@@ -96,6 +96,8 @@ pub(super) fn eq20_radius(problem: &DesignProblem, x: &DesignVector) -> Result<f
 
 /// The local monomials at `centre` (module docs); `near_active` asks for the
 /// inflow ratio's exponents.
+// A little over 80 lines: the stencil, its runs in parallel and the least-squares
+// fit of every corrected quantity in one place.
 pub(super) fn fit(
     problem: &DesignProblem,
     centre: &SimulatedDesign,

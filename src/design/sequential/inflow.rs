@@ -76,6 +76,7 @@ fn margin(
 
 /// The threshold radius for `design`'s other sizes (its own R_o is ignored), from the
 /// guess `guess` (m).
+// A little over 80 lines: bracket and bisection of the simulated threshold together.
 pub fn threshold(
     problem: &DesignProblem,
     design: &DesignVector,

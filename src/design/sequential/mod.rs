@@ -328,6 +328,8 @@ struct Step {
 
 /// Runs the sequential GP from the GP optimum `gp` of `problem` (module docs).
 /// `permittivity` is the PZT's free relative permittivity ε₃₃ᵀ/ε₀, for the energies of the runs.
+// A little over 80 lines: the iteration loop of the module docs (solve, simulate,
+// fit, accept or shrink, test convergence) kept in one place.
 pub fn confirm(
     problem: &DesignProblem,
     gp: &DesignSolution,

@@ -205,6 +205,9 @@ pub struct Plate {
 
 impl Plate {
     /// Assembles the operators for `spec`.
+    // Long (≈95 lines): one pass over the control volumes assembling the lumped mass,
+    // damping and area with the curvature stencils of the stiffness, then the piezo
+    // load; split, each operator would walk the grid and its faces again.
     pub fn new(spec: PlateSpec) -> Result<Plate> {
         spec.validate()?;
         let grid = PlateGrid::build(&spec);
