@@ -230,3 +230,30 @@ fn a_cancelled_study_stops_with_a_cancellation() {
     let e = experiment::run(&exp, &flag).expect_err("cancelled");
     assert!(matches!(e, StudyError::Cancelled(_)), "{e}");
 }
+
+/// A design nominal's steps are known only once the design is solved (the loader counts
+/// none): a study of it over the limits is refused then, before any sample runs.
+#[test]
+fn a_design_nominal_over_the_limits_is_refused_before_its_samples_run() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{root}/experiments/tolerance_flight.toml"))
+        .expect("tolerance_flight.toml");
+    let heavy = text.replace("steps_per_period = 100", "steps_per_period = 100000");
+    assert_ne!(heavy, text, "the grid line moved: update the test");
+    let (dir, _) = load_text(&text);
+    std::fs::copy(
+        format!("{root}/experiments/design_flight.toml"),
+        dir.path().join("design_flight.toml"),
+    )
+    .expect("design file copied");
+    let path = dir.path().join("heavy.toml");
+    std::fs::write(&path, heavy).expect("written");
+    let exp = experiment::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let e = experiment::run(&exp, &NoProgress).expect_err("refused");
+    match &e {
+        StudyError::Refused { message, .. } => {
+            assert!(message.contains("steps"), "{message}")
+        }
+        other => panic!("not refused: {other}"),
+    }
+}

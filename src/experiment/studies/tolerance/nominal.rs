@@ -56,11 +56,32 @@ pub fn nominal(ctx: &Context<'_>, spec: &ToleranceSpec) -> Result<Nominal, Study
     let design = load(&path)
         .map_err(|e| ctx.analysis_error(format!("tolerance.design_file = {name:?}: {e}")))?;
     let (device, run) = design_nominal(&design, ctx.experiment.file.grid.steps_per_period)?;
+    refuse_over_limits(ctx, spec, &run)?;
     Ok(Nominal {
         device,
         run,
         source: NominalSource::Design(path.display().to_string()),
     })
+}
+
+/// The loader could not count the steps of a design nominal's runs (they are known once
+/// the design is solved): with the run in hand, the study is refused here, before any
+/// sample runs, when it is over the limits the experiment runs under.
+fn refuse_over_limits(
+    ctx: &Context<'_>,
+    spec: &ToleranceSpec,
+    run: &StepRun,
+) -> Result<(), StudyError> {
+    let file = &ctx.experiment.file;
+    let estimate = super::estimate::estimate_for_run(file, spec, run);
+    let limits = crate::experiment::estimate::Limits::for_file(file, ctx.experiment.allow_long);
+    match estimate.refusal(&limits) {
+        Some(why) => Err(StudyError::Refused {
+            study: file.id.clone(),
+            message: format!("`{}`: {why}", estimate.refusal_field()),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// The optimum of a design experiment and the design study's simulated check of it, at
