@@ -166,7 +166,10 @@ pub fn device_metrics(device: &Device, run: &StepRun) -> Result<DeviceMetrics> {
     Ok(metrics)
 }
 
-/// The puff of `device` under the step of `run`.
+/// The puff of `device` under the step of `run`, with the paper's isothermal cavity:
+/// the design, tolerance and UQ studies that rank devices by these metrics assume it
+/// (a device file's `cavity_process` reaches the studies that simulate one device's
+/// motion, not these).
 pub fn step_puff(device: &Device, run: &StepRun) -> Result<PuffMetrics> {
     let mut config = SimulationConfig::new(run.dt);
     config.diaphragm_nodes = run.diaphragm_nodes;

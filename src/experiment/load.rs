@@ -143,6 +143,9 @@ pub fn parse_with(
         check_complete(&file.device, &mut c);
     }
     file.device.check_geometry(&mut c);
+    if c.problems.is_empty() {
+        file.device.check_process(&mut c);
+    }
     if structural.is_empty() && c.problems.is_empty() {
         // Building the device catches what only the model knows.
         match build_device(&file.device, file.grid.diaphragm_nodes) {

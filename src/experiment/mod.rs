@@ -193,6 +193,11 @@ impl Context<'_> {
             .collect()
     }
 
+    /// The cavity process of the study's device (default isothermal; checked at load).
+    pub fn cavity_process(&self) -> Result<crate::model::cavity::CavityProcess, StudyError> {
+        spec::device::cavity_process(&self.experiment.file.device).map_err(|e| self.model_error(e))
+    }
+
     /// The study's device (built from the checked `[device]` table).
     pub fn device(&self) -> Result<crate::model::device::Device, StudyError> {
         let f = &self.experiment.file;

@@ -140,6 +140,7 @@ pub fn plan(experiment: &Experiment, settings: &TraceSettings) -> Result<RunPlan
         &f.grid,
         1.0 / (fastest * f.grid.steps_per_period as f64),
         environment,
+        ctx.cavity_process()?,
     );
     let (duration, why) = match drive_hz {
         Some(hz) => sine_duration(settings, hz, f.drive.frequency.is_none()),

@@ -2,14 +2,17 @@
 //! resonator: the free Helmholtz oscillation of a rigid-diaphragm device follows the
 //! characteristic equation with c² = n·P_a/ρ_a, and helium against air scales as it says.
 
-use crate::coupled::{free_response_of, oscillation_of};
+use crate::coupled::{free_response_of, oscillation_of, record};
 use microjet::closed_form::helmholtz::{oscillating_root, oscillating_root_polytropic};
 use microjet::complex::Complex;
+use microjet::experiment::studies::common::config;
+use microjet::experiment::{Context, NoProgress};
 use microjet::library::gases::gas_entry;
-use microjet::model::actuator::{Actuator, SimulationConfig};
+use microjet::model::actuator::{Actuator, Environment, SimulationConfig};
 use microjet::model::air::Air;
 use microjet::model::cavity::{CavityProcess, GasLaw, thermal_regime};
 use microjet::model::device::Device;
+use microjet::model::drive::Waveform;
 use microjet::theory;
 
 /// The device's orifice length and cavity volume.
@@ -167,4 +170,68 @@ fn thermal_regime_flags_the_isothermal_crook_cavity_at_khz_and_a_slow_adiabatic_
     let w = thermal_regime(10e-6, &air, CavityProcess::Adiabatic { gamma }, 1.0);
     assert_eq!(w.map(|w| w.code).as_deref(), Some("cavity_not_adiabatic"));
     assert!(thermal_regime(10e-6, &air, CavityProcess::Isothermal, 1.0).is_none());
+}
+
+/// The free Helmholtz oscillation (α, λ) of an experiment file's device (rigid diaphragm,
+/// 1 Pa initial overpressure) under the simulation settings a study builds from the file,
+/// and the file's cavity process.
+fn file_oscillation(device_keys: &str) -> ((f64, f64), CavityProcess) {
+    let text = format!(
+        "id = \"t\"\ntitle = \"t\"\nkind = \"resonance\"\n[device]\npreset = \"crook\"\n{device_keys}\n\
+         [drive]\nwaveform = \"sine\"\nfield_v_per_um = 0.2\n[grid]\ndiaphragm_nodes = 20\norifice_nodes = 60\n\
+         [resonance]\nsweep_hz = {{ from = 600.0, to = 2400.0, points = 5 }}\nmeasured_hz = 1366.0\n"
+    );
+    let experiment = microjet::experiment::parse(&text, std::path::Path::new("t.toml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let ctx = Context {
+        experiment: &experiment,
+        progress: &NoProgress,
+    };
+    let device = ctx.device().unwrap();
+    let process = ctx.cavity_process().unwrap();
+    let (r, l, v) = (
+        device.orifice.radius,
+        device.orifice.length,
+        device.cavity_volume(),
+    );
+    let mut stiff = device.air;
+    stiff.ambient_pressure *= process.index();
+    let period =
+        2.0 * std::f64::consts::PI / theory::helmholtz_angular_frequency(&stiff, r, l, v).unwrap();
+    let grid = &experiment.file.grid;
+    let mut cfg = config(grid, period / 2000.0, Environment::RigidDiaphragm, process);
+    let pa = device.air.ambient_pressure;
+    cfg.initial_cavity_pressure = Some(pa + 1.0);
+    let (_, samples) = record(device, cfg, &Waveform::Off, 4.0 * period);
+    (oscillation_of(&samples, pa), process)
+}
+
+#[test]
+fn a_device_files_adiabatic_cavity_raises_the_helmholtz_frequency_as_the_exact_resonator_says() {
+    let ((iso, _), isothermal) = file_oscillation("");
+    let ((adi, _), adiabatic) = file_oscillation("cavity_process = \"adiabatic\"");
+    assert_eq!(isothermal, CavityProcess::Isothermal, "the default");
+    let gamma = gas_entry("air").unwrap().gas().thermo.gamma;
+    assert_eq!(adiabatic, CavityProcess::Adiabatic { gamma });
+    let d = Device::crook();
+    let geometry = (d.orifice.radius, d.orifice.length, d.cavity_volume());
+    let guess = Complex::new(0.0, 2.0 * std::f64::consts::PI * 3000.0);
+    let exact = |n: f64| {
+        oscillating_root_polytropic(&d.air, n, geometry, guess)
+            .unwrap()
+            .im
+    };
+    let (simulated, expected) = (adi / iso, exact(gamma) / exact(1.0));
+    println!(
+        "Crook device, rigid diaphragm: ω_adiabatic/ω_isothermal = {simulated:.5} simulated, \
+         {expected:.5} exact resonator, √γ = {:.5}",
+        gamma.sqrt()
+    );
+    // Each frequency is within 2e-3 of the exact root (the test above), so their ratio
+    // within 4e-3; √γ - 1 = 0.18 is far outside it.
+    assert!(
+        ((simulated - expected) / expected).abs() < 4e-3,
+        "{simulated} vs {expected}"
+    );
+    assert!(simulated > 1.1, "{simulated}");
 }

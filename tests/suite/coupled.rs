@@ -19,7 +19,7 @@ use microjet::model::plate::Plate;
 use microjet::theory;
 
 /// Runs and returns every sample.
-fn record(
+pub(crate) fn record(
     device: Device,
     config: SimulationConfig,
     drive: &Waveform,

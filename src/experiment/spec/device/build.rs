@@ -3,14 +3,15 @@
 //! the loader states in the file's units, and the mapping from the model's parameter
 //! names back to the file's keys for messages.
 
-use super::DeviceSpec;
 use super::overlay::size;
 use super::units::si;
+use super::{CavityProcessName, DeviceSpec};
 use crate::error::{ModelError, require_positive};
 use crate::experiment::check::Checker;
 use crate::library::LibraryError;
 use crate::library::gases::{Gas, gas_entry};
 use crate::library::materials::{PiezoProperties, material, piezoceramic};
+use crate::model::cavity::CavityProcess;
 use crate::model::device::{Device, Diaphragm, Piezo};
 use crate::model::laminate::Material;
 use crate::model::orifice::OrificeGeometry;
@@ -49,6 +50,27 @@ pub fn device_extras(d: &DeviceSpec) -> Result<DeviceExtras, ModelError> {
         piezo,
         gas: gas(&e)?,
     })
+}
+
+/// The cavity process of a `[device]` table (default isothermal, the paper's), with γ
+/// from the device's gas (its `gas_gamma` when given). Every study that simulates the
+/// cavity takes it from here.
+pub fn cavity_process(d: &DeviceSpec) -> Result<CavityProcess, ModelError> {
+    let e = d.effective();
+    let process = match e.cavity_process.unwrap_or(CavityProcessName::Isothermal) {
+        CavityProcessName::Isothermal => CavityProcess::Isothermal,
+        CavityProcessName::Adiabatic => CavityProcess::Adiabatic {
+            gamma: gas(&e)?.thermo.gamma,
+        },
+        CavityProcessName::Polytropic => CavityProcess::Polytropic {
+            index: e
+                .polytropic_index
+                .ok_or_else(|| missing("polytropic_index"))?,
+            gamma: gas(&e)?.thermo.gamma,
+        },
+    };
+    process.validate()?;
+    Ok(process)
 }
 
 fn missing(name: &'static str) -> ModelError {
@@ -210,6 +232,35 @@ fn gas(e: &DeviceSpec) -> Result<Gas, ModelError> {
 }
 
 impl DeviceSpec {
+    /// The cavity process against the effective gas: `polytropic_index` given exactly
+    /// for a polytropic process, and within [1, γ].
+    pub fn check_process(&self, c: &mut Checker<'_>) {
+        let e = self.effective();
+        let field = "device.polytropic_index";
+        let polytropic = e.cavity_process == Some(CavityProcessName::Polytropic);
+        let Ok(g) = gas(&e) else {
+            return;
+        };
+        let gamma = g.thermo.gamma;
+        let range = format!(
+            "n in [1, γ] = [1, {gamma}] (1 isothermal, γ adiabatic; γ of the device's gas)"
+        );
+        match (polytropic, e.polytropic_index) {
+            (true, None) => c.push(
+                field,
+                format!("is missing; cavity_process = \"polytropic\" needs its index {range}"),
+            ),
+            (true, Some(n)) if !(n.is_finite() && (1.0..=gamma).contains(&n)) => {
+                c.push(field, format!("is {n}; must be {range}"))
+            }
+            (false, Some(_)) => c.push(
+                field,
+                "is only used with cavity_process = \"polytropic\" (isothermal has n = 1, adiabatic n = γ)",
+            ),
+            _ => {}
+        }
+    }
+
     /// Relations between sizes that only the complete device has: R_p ≤ R_d,
     /// R_o < R_d. Messages name the overridden field and use the file's units.
     pub fn check_geometry(&self, c: &mut Checker<'_>) {
@@ -295,6 +346,8 @@ fn field_of(name: &str) -> (String, f64) {
         "structural_damping" => ("device.structural_damping", 1.0),
         "d31" | "piezo.d31" => ("device.d31_pm_per_v", 1e12),
         "g" => ("device.g_um", 1e6),
+        "polytropic_index" | "cavity_process.index" => ("device.polytropic_index", 1.0),
+        "cavity_process.gamma" => ("device.gas_gamma", 1.0),
         "damping_factor" => ("device.damping_factor", 1.0),
         "diaphragm.youngs_modulus" => ("device.diaphragm_youngs_modulus_gpa", 1e-9),
         "diaphragm.density" => ("device.diaphragm_density_kg_per_m3", 1.0),

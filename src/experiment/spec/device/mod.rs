@@ -22,7 +22,7 @@ pub mod build;
 pub mod overlay;
 pub mod units;
 
-pub use build::{DeviceExtras, build_device, device_extras, push_model_error};
+pub use build::{DeviceExtras, build_device, cavity_process, device_extras, push_model_error};
 
 use crate::experiment::check::Checker;
 use serde::{Deserialize, Serialize};
@@ -39,6 +39,18 @@ pub enum Preset {
     Crook,
     /// The g-scaled pressure-jump device (`experiments/devices/pressure_jump.toml`).
     PressureJump,
+}
+
+/// The cavity gas's process (`cavity_process`): how its pressure follows its density.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CavityProcessName {
+    /// P = ρ kT, the paper's assumption (the default).
+    Isothermal,
+    /// P = P_a (ρ/ρ_a)^γ with the gas's γ.
+    Adiabatic,
+    /// P = P_a (ρ/ρ_a)ⁿ with `polytropic_index` n in [1, γ].
+    Polytropic,
 }
 
 /// Sizes as multiples of the scale g (a g-scaled family of devices).
@@ -148,6 +160,10 @@ pub struct DeviceSpec {
     pub gas_temperature_k: Option<f64>,
     /// Ratio of specific heats γ (overrides the gas's).
     pub gas_gamma: Option<f64>,
+    /// The cavity gas's process (default isothermal, the paper's).
+    pub cavity_process: Option<CavityProcessName>,
+    /// Polytropic index n of `cavity_process = "polytropic"`, in [1, γ].
+    pub polytropic_index: Option<f64>,
 }
 
 impl DeviceSpec {

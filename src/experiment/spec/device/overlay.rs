@@ -70,10 +70,11 @@ impl DeviceSpec {
         } else {
             b
         };
-        // A new material (gas) name drops the base's constants of that layer.
+        // A new material (gas, process) name drops the base's constants of that layer.
         let dia = if t.diaphragm_material.is_some() { t } else { b };
         let pzt = if t.piezo_material.is_some() { t } else { b };
         let gas = if t.gas.is_some() { t } else { b };
+        let process = if t.cavity_process.is_some() { t } else { b };
         DeviceSpec {
             preset: None,
             file: t.file.clone().or_else(|| b.file.clone()),
@@ -123,6 +124,8 @@ impl DeviceSpec {
             gas_mean_free_path_um: pick(&t.gas_mean_free_path_um, &gas.gas_mean_free_path_um),
             gas_temperature_k: pick(&t.gas_temperature_k, &gas.gas_temperature_k),
             gas_gamma: pick(&t.gas_gamma, &gas.gas_gamma),
+            cavity_process: pick(&t.cavity_process, &b.cavity_process),
+            polytropic_index: pick(&t.polytropic_index, &process.polytropic_index),
         }
     }
 

@@ -7,18 +7,26 @@ use crate::analysis::search::{bracket_max, golden_max};
 use crate::experiment::spec::{FrequencySpec, GridSpec, NamedFrequency};
 use crate::experiment::{Context, StudyError};
 use crate::model::actuator::{Environment, SimulationConfig};
+use crate::model::cavity::CavityProcess;
 use crate::model::device::Device;
 use crate::model::modal::{ModalAnalysis, modal_analysis};
 use crate::model::plate::Plate;
 use rayon::prelude::*;
 
 /// Simulation settings from the grid table; `dt` is the file's `dt_us` or
-/// `default_dt` (s) when the file leaves it to the study.
-pub fn config(grid: &GridSpec, default_dt: f64, environment: Environment) -> SimulationConfig {
+/// `default_dt` (s) when the file leaves it to the study; `process` is the device's
+/// cavity process ([`Context::cavity_process`]).
+pub fn config(
+    grid: &GridSpec,
+    default_dt: f64,
+    environment: Environment,
+    process: CavityProcess,
+) -> SimulationConfig {
     let mut c = SimulationConfig::new(grid.dt_us.map_or(default_dt, |us| us * 1e-6));
     c.diaphragm_nodes = grid.diaphragm_nodes;
     c.orifice_nodes = grid.orifice_nodes;
     c.environment = environment;
+    c.cavity_process = process;
     c
 }
 
@@ -72,6 +80,7 @@ pub fn resolve_frequency(
                 grid,
                 1.0 / (f_n * grid.steps_per_period as f64),
                 Environment::Vacuum,
+                ctx.cavity_process()?,
             );
             let decay = mode.damping_ratio * 2.0 * std::f64::consts::PI * f_n;
             let settings = ResponseSettings::for_decay_rate(decay.max(1e-3 * f_n), 4);

@@ -10,6 +10,7 @@ use crate::experiment::spec::{
 use crate::experiment::studies::common::{config, par_map, resolve_frequency};
 use crate::experiment::{Context, StudyError};
 use crate::model::actuator::Environment;
+use crate::model::cavity::CavityProcess;
 use crate::model::device::Device;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -109,6 +110,8 @@ struct Setup<'a> {
     grid: &'a GridSpec,
     amplitude: f64,
     frequency: f64,
+    /// The device's cavity process.
+    process: CavityProcess,
     /// The caller's stop request, polled inside every run.
     stop: &'a (dyn Fn() -> bool + Sync),
 }
@@ -132,6 +135,7 @@ impl Setup<'_> {
             self.grid,
             1.0 / (self.frequency * self.grid.steps_per_period as f64),
             environment,
+            self.process,
         );
         periodic_peaks(
             device,
@@ -251,6 +255,7 @@ pub fn compute(ctx: &Context<'_>, spec: &CrossingSpec) -> Result<CrossingResult,
         grid: &f.grid,
         amplitude,
         frequency,
+        process: ctx.cavity_process()?,
         stop: &stop,
     };
     let xs = spec.range_mm.values();

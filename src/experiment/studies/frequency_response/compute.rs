@@ -14,6 +14,7 @@ use crate::experiment::spec::{FrequencyResponseSpec, GridSpec, RangeSpec};
 use crate::experiment::studies::common::{config, modes, par_map};
 use crate::experiment::{Context, StudyError};
 use crate::model::actuator::{Environment, SimulationConfig};
+use crate::model::cavity::CavityProcess;
 use crate::model::device::Device;
 use crate::model::modal::Mode;
 use crate::model::plate::Plate;
@@ -187,6 +188,7 @@ struct Runs<'a> {
     spec: &'a FrequencyResponseSpec,
     device: Device,
     grid: GridSpec,
+    process: CavityProcess,
     amplitude: f64,
     /// The faster of the two oscillators, Hz: the time step resolves it.
     f_fast: f64,
@@ -200,6 +202,7 @@ impl Runs<'_> {
             &self.grid,
             1.0 / (self.grid.steps_per_period as f64 * hz.max(self.f_fast)),
             Environment::Coupled,
+            self.process,
         )
     }
 
@@ -245,6 +248,7 @@ pub fn compute(
         spec,
         device: device.clone(),
         grid,
+        process: ctx.cavity_process()?,
         amplitude,
         f_fast: f_n.max(res.eq13_hz),
         settings: ResponseSettings {

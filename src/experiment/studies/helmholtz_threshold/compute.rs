@@ -11,6 +11,7 @@ use crate::experiment::studies::common::{config, modes, par_map, sig};
 use crate::experiment::{Context, StudyError};
 use crate::model::actuator::{Actuator, Environment, SimulationConfig};
 use crate::model::air::Air;
+use crate::model::cavity::CavityProcess;
 use crate::model::device::Device;
 use crate::model::drive::Waveform;
 use crate::model::plate::Plate;
@@ -163,6 +164,7 @@ pub fn compute(
         plate_period: 1.0 / f_plate,
         helmholtz_period: t_h20,
         initial_pressure: air.ambient_pressure + jump,
+        process: ctx.cavity_process()?,
         base,
     };
     let head = Setting {
@@ -451,6 +453,7 @@ struct Runner<'a> {
     plate_period: f64,
     helmholtz_period: f64,
     initial_pressure: f64,
+    process: CavityProcess,
 }
 
 impl Runner<'_> {
@@ -460,6 +463,7 @@ impl Runner<'_> {
             &f.grid,
             self.plate_period / s.steps_per_period as f64,
             s.environment,
+            self.process,
         );
         if s.steps_per_period != f.grid.steps_per_period {
             // A sensitivity run: its own step even when the file fixes dt_us.

@@ -311,6 +311,7 @@ fn objective(
     let mut config = SimulationConfig::new(dt);
     config.diaphragm_nodes = f.grid.diaphragm_nodes;
     config.orifice_nodes = f.grid.orifice_nodes;
+    config.cavity_process = crate::experiment::spec::device::cavity_process(&f.device)?;
     let damping = match variant {
         Variant::Dynamic(k) => k.min(1.0),
         Variant::Instantaneous => 1.0,

@@ -67,6 +67,7 @@ pub fn compute(ctx: &Context<'_>, spec: &ResonanceSpec) -> Result<ResonanceResul
         &f.grid,
         1.0 / (f_n * f.grid.steps_per_period as f64),
         Environment::Vacuum,
+        ctx.cavity_process()?,
     );
     let settings =
         ResponseSettings::for_decay_rate((zeta * 2.0 * PI * f_n).max(1e-3 * f_n), spec.periods);

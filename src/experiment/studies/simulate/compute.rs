@@ -74,7 +74,12 @@ pub fn compute(ctx: &Context<'_>, spec: &SimulateSpec) -> Result<SimulateResult,
         .or(period_s)
         .unwrap_or(1.0 / plate_hz);
     let default_dt = resolved / f.grid.steps_per_period as f64;
-    let cfg = config(&f.grid, default_dt, Environment::Coupled);
+    let cfg = config(
+        &f.grid,
+        default_dt,
+        Environment::Coupled,
+        ctx.cavity_process()?,
+    );
     let dt_s = cfg.dt;
     let drive = waveform_with_table(dr, amplitude, frequency_hz.unwrap_or(0.0), table);
     let duration = duration(ctx, spec, period_s, dt_s)?;

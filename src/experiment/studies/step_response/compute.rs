@@ -139,6 +139,7 @@ pub fn compute(
         &f.grid,
         shortest / f.grid.steps_per_period as f64,
         Environment::Coupled,
+        ctx.cavity_process()?,
     );
     let steps = (duration / cfg.dt).round().max(1.0) as usize;
     let stride = (steps + 1).div_ceil(spec.max_points).max(1);
