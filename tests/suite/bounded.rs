@@ -212,3 +212,22 @@ fn the_override_accepts_what_the_limits_refuse() {
     assert!(accepted(&too_few, LoadOptions::default()).is_err());
     assert_eq!(Limits::DEFAULT.steps, MAX_STEPS);
 }
+
+/// The confirmed design's runs are counted before it runs, at most: the sequential GP
+/// and the local search of `design_flight` ran 60 + 242-neighbour runs (29 simulated),
+/// so the estimate must be at least the 1 + 60 + 29 runs it measured, and its projection
+/// still under the limits.
+#[test]
+fn the_confirmed_design_is_counted_before_it_runs() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/design_flight.toml");
+    let text = std::fs::read_to_string(&path).expect("design_flight.toml");
+    let (estimate, refusal) =
+        estimate_work(&parse(&text, &path).expect("accepted")).expect("estimated");
+    assert!(refusal.is_none(), "{refusal:?}");
+    assert!(estimate.simulations >= 90.0, "{estimate:?}");
+    assert!(
+        estimate.parts.iter().any(|p| p.contains("sequential-GP")),
+        "{:?}",
+        estimate.parts
+    );
+}

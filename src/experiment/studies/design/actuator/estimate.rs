@@ -1,7 +1,8 @@
 //! The work of the `actuator` design study: the conic solves (one, or up to
 //! `max_refinements` with the slow-root puff time), the brute force's grid
 //! (`points_per_axis`⁵ designs per level, the feasible ones held in memory), and the
-//! coupled simulation of the optimum, whose time step and duration are those of
+//! coupled simulation of the optimum and, with `[design.confirmation]`, the sequential
+//! GP's and local search's runs at most, whose time step and duration are those of
 //! `design::verify::simulate` at the optimum — found by solving the problem here (a
 //! few milliseconds; no simulation runs), its trace held in memory.
 
@@ -52,12 +53,10 @@ pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &DesignSpec) -> E
         }
         e.driver(field);
         e.driver("design.verification.steps_per_time_scale");
-        verification(
-            &mut e,
-            file,
-            v.duration_response_times,
-            v.steps_per_time_scale,
-        );
+        let run = verification(&mut e, file, v);
+        if let (Some(c), Some((steps, step_s, free))) = (&spec.confirmation, run) {
+            confirmation(&mut e, c, steps, step_s, free);
+        }
     }
     e.set_progress(3.0);
     e
@@ -66,23 +65,25 @@ pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &DesignSpec) -> E
 /// The simulation of the optimum: its steps (as `verify::simulate`: Δt the shortest of
 /// the plate period, the orifice oscillator's period, τ_d and the puff time over the
 /// steps per time scale; the duration a multiple of the response time, at least 1.1 ×
-/// the bound) and its trace (at most [`TRACE_POINTS`] samples: the puff is measured as
-/// the samples come).
-fn verification(e: &mut Estimate, file: &ExperimentFile, duration: f64, steps: Option<usize>) {
-    let Some((problem, solution)) = solved(file) else {
-        return;
-    };
-    let Ok(device) = problem.device(&solution.design) else {
-        return;
-    };
+/// the bound and `inflow_periods` Helmholtz periods) and its trace (at most
+/// [`TRACE_POINTS`] samples). Returns the run's steps, the cost of one of its steps and the number of free sizes,
+/// for the confirmation's count.
+fn verification(
+    e: &mut Estimate,
+    file: &ExperimentFile,
+    v: &crate::experiment::spec::DesignVerificationSpec,
+) -> Option<(f64, f64, usize)> {
+    let (duration, steps) = (v.duration_response_times, v.steps_per_time_scale);
+    let (problem, solution) = solved(file)?;
+    let device = problem.device(&solution.design).ok()?;
     let perf = &solution.performance;
-    let Ok((shortest, _helmholtz_period)) = shortest_time_scale(&device, perf) else {
-        return;
-    };
+    let (shortest, helmholtz_period) = shortest_time_scale(&device, perf).ok()?;
     let per_scale = steps.unwrap_or(file.grid.steps_per_period).max(1) as f64;
     let dt = shortest / per_scale;
     let bound = problem.requirements.max_response_time.unwrap_or(0.0);
-    let t_end = (duration * perf.response_time).max(1.1 * bound);
+    let t_end = (duration * perf.response_time)
+        .max(1.1 * bound)
+        .max(v.inflow_periods * helmholtz_period);
     let steps = (t_end / dt).round().max(0.0);
     let r = &problem.requirements;
     let step_s = step_seconds(
@@ -96,4 +97,43 @@ fn verification(e: &mut Estimate, file: &ExperimentFile, duration: f64, steps: O
         steps.min(TRACE_POINTS as f64),
         SAMPLE_BYTES,
     );
+    let free = problem
+        .requirements
+        .fixed
+        .iter()
+        .filter(|f| f.is_none())
+        .count();
+    Some((steps, step_s, free))
+}
+
+/// Runs of the sequential GP at most (`design::sequential`): per iteration the centre
+/// and a ±h stencil of every free size, and, near an active damping bound, a simulated
+/// threshold search at each of them (≤ 1 + 8 bracketing + 40 refining runs); then the
+/// local search's 3ⁿ − 1 neighbours. Each is counted at the optimum's full run, an upper
+/// bound (stencil runs stop once the puff is measured).
+fn confirmation(
+    e: &mut Estimate,
+    spec: &crate::experiment::spec::DesignConfirmationSpec,
+    steps: f64,
+    step_s: f64,
+    free: usize,
+) {
+    const THRESHOLD_RUNS: f64 = 49.0;
+    let points = (2 * free + 1) as f64;
+    let iterations = spec.max_iterations as f64;
+    e.driver("design.confirmation.max_iterations");
+    e.runs(
+        "sequential-GP runs at most (stencils and threshold searches)",
+        iterations * points * (1.0 + THRESHOLD_RUNS),
+        steps,
+        step_s,
+    );
+    if spec.local_search_step.is_some() {
+        e.runs(
+            "local-search neighbours",
+            3f64.powi(free as i32) - 1.0,
+            steps,
+            step_s,
+        );
+    }
 }
