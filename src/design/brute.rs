@@ -56,10 +56,23 @@ type LogBox = [(f64, f64); DESIGN_VARIABLES];
 /// A feasible grid point: its velocity and ln x.
 type Point = (f64, [f64; DESIGN_VARIABLES]);
 
+/// Grid points between two reads of a cancellable search's stop request (a few ms).
+const POLL_POINTS: usize = 4096;
+
 /// Searches the fabrication box of `problem` on a zooming log-grid.
 pub fn brute_force(
     problem: &DesignProblem,
     settings: &BruteForceSettings,
+) -> Result<BruteForceResult, DesignError> {
+    brute_force_cancellable(problem, settings, &|| false)
+}
+
+/// [`brute_force`], reading `stop` every [`POLL_POINTS`] grid points: when it says
+/// true the search ends with [`DesignError::Cancelled`].
+pub fn brute_force_cancellable(
+    problem: &DesignProblem,
+    settings: &BruteForceSettings,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<BruteForceResult, DesignError> {
     let n = settings.points_per_axis;
     if n < 2 || settings.levels == 0 || !(settings.shrink > 0.0 && settings.shrink < 1.0) {
@@ -82,7 +95,7 @@ pub fn brute_force(
             .fold(0.0, f64::max);
         let total: usize = axes.iter().map(Vec::len).product();
         evaluations += total as u64;
-        let feasible = feasible_points(problem, &axes, total);
+        let feasible = feasible_points(problem, &axes, total, stop)?;
         if let Some(candidate) = feasible
             .iter()
             .copied()
@@ -144,10 +157,21 @@ fn grid_axes(current: &LogBox, n: usize) -> Vec<Vec<f64>> {
 }
 
 /// Every grid point that meets the requirements, on all cores, in grid order.
-fn feasible_points(problem: &DesignProblem, axes: &[Vec<f64>], total: usize) -> Vec<Point> {
-    (0..total)
+fn feasible_points(
+    problem: &DesignProblem,
+    axes: &[Vec<f64>],
+    total: usize,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<Point>, DesignError> {
+    let stopped = std::sync::atomic::AtomicBool::new(false);
+    let relaxed = std::sync::atomic::Ordering::Relaxed;
+    let points = (0..total)
         .into_par_iter()
         .filter_map(|mut k| {
+            if stopped.load(relaxed) || (k.is_multiple_of(POLL_POINTS) && stop()) {
+                stopped.store(true, relaxed);
+                return None;
+            }
             let mut y = [0.0; DESIGN_VARIABLES];
             for (i, axis) in axes.iter().enumerate() {
                 y[i] = axis[k % axis.len()];
@@ -158,7 +182,11 @@ fn feasible_points(problem: &DesignProblem, axes: &[Vec<f64>], total: usize) -> 
             (perf.velocity.is_finite() && problem.is_feasible(&perf, FEASIBILITY_SLACK))
                 .then_some((perf.velocity, y))
         })
-        .collect()
+        .collect();
+    if stopped.load(relaxed) {
+        return Err(DesignError::Cancelled);
+    }
+    Ok(points)
 }
 
 /// The next level's box: around the points within e^−margin of the best, padded,

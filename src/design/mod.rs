@@ -51,6 +51,9 @@ pub enum DesignError {
     /// The brute-force search could not run or found nothing.
     #[error("brute force: {0}")]
     BruteForce(String),
+    /// The caller asked a cancellable search to stop.
+    #[error("cancelled")]
+    Cancelled,
     /// Requirements the GP meets and the coupled model does not.
     #[error(
         "the coupled model cannot meet `{constraint}`: {:.1} % over its bound in simulation ({detail})",

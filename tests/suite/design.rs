@@ -432,3 +432,23 @@ fn gp_design_vector_round_trips_and_model_constraints_hold_at_the_optimum() {
     );
     let _ = (U, S);
 }
+
+/// A stop request ends the brute force inside its grid (every few thousand points), not
+/// after it: asked to stop from the first point, no level completes.
+#[test]
+fn a_stop_request_ends_the_brute_force_inside_its_grid() {
+    use microjet::design::DesignError;
+    use microjet::design::brute::brute_force_cancellable;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let problem = DesignProblem::new(flight_requirements()).expect("problem");
+    let asked = AtomicUsize::new(0);
+    let stop = || {
+        asked.fetch_add(1, Ordering::Relaxed);
+        true
+    };
+    let e = brute_force_cancellable(&problem, &grid(), &stop).expect_err("stopped");
+    assert_eq!(e, DesignError::Cancelled);
+    assert!(asked.load(Ordering::Relaxed) >= 1);
+    let never = brute_force_cancellable(&problem, &grid(), &|| false).expect("runs");
+    assert_eq!(never, brute_force(&problem, &grid()).expect("runs"));
+}

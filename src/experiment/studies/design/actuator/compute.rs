@@ -4,7 +4,7 @@
 //! local search around it, and the array's power budget.
 
 use crate::design::DesignSolution;
-use crate::design::brute::{BruteForceResult, BruteForceSettings, brute_force};
+use crate::design::brute::{BruteForceResult, BruteForceSettings, brute_force_cancellable};
 use crate::design::power::{PowerBudget, power_budget};
 use crate::design::problem::{DesignProblem, Requirements};
 use crate::design::sequential::Confirmation;
@@ -97,7 +97,14 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
                 levels: bf.levels,
                 shrink: bf.shrink,
             };
-            Some(brute_force(&p, &settings).map_err(|e| design_error(exp, e))?)
+            let stop = || ctx.cancelled();
+            match brute_force_cancellable(&p, &settings, &stop) {
+                Ok(b) => Some(b),
+                Err(crate::design::DesignError::Cancelled) => {
+                    return Err(StudyError::Cancelled(f.id.clone()));
+                }
+                Err(e) => return Err(design_error(exp, e)),
+            }
         }
         None => None,
     };
