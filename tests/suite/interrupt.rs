@@ -159,7 +159,8 @@ enum When {
     After(f64),
     /// As soon as an output is replaced.
     FirstReplacedOutput,
-    /// As soon as a temporary exists.
+    /// As soon as this run has created a temporary (one a killed earlier run left
+    /// does not count: the run removes it once its signal handler is installed).
     FirstTemporary,
 }
 
@@ -220,7 +221,12 @@ fn killed_or_interrupted_runs_leave_only_complete_outputs() {
             let due = match when {
                 When::After(f) => now - start >= full.mul_f64(f),
                 When::FirstReplacedOutput => newest(&out) > before,
-                When::FirstTemporary => !walk(&out).1.is_empty(),
+                When::FirstTemporary => walk(&out).1.iter().any(|t| {
+                    t.file_name()
+                        .and_then(|n| n.to_str())
+                        .and_then(temporary_pid)
+                        == Some(child.id())
+                }),
             };
             if due || now > deadline {
                 stop(&mut child, signal);
