@@ -106,6 +106,10 @@ pub fn write_study(
         }
         md.push('\n');
     }
+    if let Some(other) = &f.compare_with {
+        // Filled in by `write_report`, which holds every study's merged results.
+        let _ = writeln!(md, "{COMPARE_MARK}{other} -->\n");
+    }
     md.push_str(output.report.trim());
     md.push_str("\n\n");
     if !output.warnings.is_empty() {
@@ -171,6 +175,68 @@ pub fn merge_results(out_dir: &Path, results: ResultsFile) -> Result<Merged, Out
     })
 }
 
+/// The line of a section that `write_report` replaces by the comparison with another
+/// study (`compare_with` in the experiment file).
+const COMPARE_MARK: &str = "<!-- compare: ";
+
+/// The results of `study`, each with its name after the study id.
+fn named_results<'a>(
+    results: &'a ResultsFile,
+    study: &'a str,
+) -> impl Iterator<Item = (&'a str, &'a crate::output::Quantity)> {
+    results
+        .quantities
+        .iter()
+        .filter(move |q| q.study == study)
+        .map(|q| (q.id.split_once('.').map_or("", |(_, n)| n), q))
+}
+
+/// The results `study` shares with `other` (same name after the study id, same unit),
+/// side by side with the relative change, led by a sentence on the first of them.
+fn comparison(results: &ResultsFile, study: &str, other: &str) -> String {
+    let pairs: Vec<_> = named_results(results, study)
+        .filter_map(|(name, q)| {
+            named_results(results, other)
+                .find(|(n, o)| *n == name && o.unit == q.unit)
+                .map(|(_, o)| (name, q, o))
+        })
+        .collect();
+    let Some((name, q, o)) = pairs.first() else {
+        return format!(
+            "*Compared with `{other}`:* no result of `{other}` with the same name is in results.json \
+             (run both studies)."
+        );
+    };
+    let change = |a: f64, b: f64| {
+        if b != 0.0 {
+            format!("{:+.1} %", (a / b - 1.0) * 100.0)
+        } else {
+            "—".to_string()
+        }
+    };
+    let mut md = format!(
+        "*Compared with `{other}`:* `{name}` is {} {} here against {} {} there ({}).\n\n\
+         | result | `{study}` | `{other}` | change |\n|---|---|---|---|\n",
+        fmt_value(q.value),
+        q.unit,
+        fmt_value(o.value),
+        o.unit,
+        change(q.value, o.value)
+    );
+    for (name, q, o) in &pairs {
+        let _ = writeln!(
+            md,
+            "| `{name}` | {} {} | {} {} | {} |",
+            fmt_value(q.value),
+            q.unit,
+            fmt_value(o.value),
+            o.unit,
+            change(q.value, o.value)
+        );
+    }
+    md.trim_end().to_string()
+}
+
 /// Rebuilds `REPORT.md` from the results and the per-study sections in `out_dir`.
 pub fn write_report(
     out_dir: &Path,
@@ -232,8 +298,17 @@ pub fn write_report(
     if !timings.is_empty() {
         let _ = writeln!(md, "## Run times\n\n{timings}\n");
     }
-    for (_, _, text) in sections {
-        md.push_str(text.lines().skip(1).collect::<Vec<_>>().join("\n").trim());
+    for (_, name, text) in sections {
+        let body = text
+            .lines()
+            .skip(1)
+            .map(|line| match line.strip_prefix(COMPARE_MARK) {
+                Some(rest) => comparison(results, &name, rest.trim_end_matches(" -->")),
+                None => line.to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        md.push_str(body.trim());
         md.push_str("\n\n");
     }
     let path = out_dir.join(REPORT_FILE);

@@ -187,10 +187,45 @@ impl Context<'_> {
             diaphragm_nodes: f.grid.diaphragm_nodes,
             gas,
         };
+        let thermal = gas.then(|| self.thermal_warning(device, conditions.drive_frequency_hz));
         regime_warnings(device, &conditions)
             .into_iter()
+            .chain(thermal.flatten())
             .map(|w| format!("{} [{}]", w.message, w.code))
             .collect()
+    }
+
+    /// Whether the cavity process fits the cavity's thermal diffusion time
+    /// ([`crate::model::cavity::thermal_regime`]), judged against the shortest period of
+    /// the file's device: its drive's (when the file gives it in Hz) and its Helmholtz
+    /// period (Eq. 13). The paper's isothermal Crook cavity is flagged: its diffusion time
+    /// is ~70 drive periods, which is why `fig3_adiabatic` shows the other limit.
+    fn thermal_warning(
+        &self,
+        device: &crate::model::device::Device,
+        drive_frequency_hz: Option<f64>,
+    ) -> Option<crate::model::device::Warning> {
+        let process = self.cavity_process().ok()?;
+        let helmholtz_hz = crate::theory::helmholtz_frequency_hz(
+            &device.air,
+            device.orifice.radius,
+            device.orifice.length,
+            device.cavity_volume(),
+        )
+        .ok()?;
+        let fastest_hz = drive_frequency_hz.map_or(helmholtz_hz, |hz| hz.max(helmholtz_hz));
+        let mut warning = crate::model::cavity::thermal_regime(
+            device.cavity_height,
+            &device.air,
+            process,
+            1.0 / fastest_hz,
+        )?;
+        if process == crate::model::cavity::CavityProcess::Isothermal {
+            warning.message.push_str(
+                " — the paper's model assumes it; `cavity_process = \"adiabatic\"` in [device] runs the other limit (fig3_adiabatic does for Fig. 3)",
+            );
+        }
+        Some(warning)
     }
 
     /// The cavity process of the study's device (default isothermal; checked at load).

@@ -235,3 +235,35 @@ fn a_device_files_adiabatic_cavity_raises_the_helmholtz_frequency_as_the_exact_r
     );
     assert!(simulated > 1.1, "{simulated}");
 }
+
+#[test]
+fn studies_warn_when_their_cavity_process_does_not_fit_its_thermal_diffusion_time() {
+    use microjet::experiment::file_regime_warnings;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let thermal = |file: &str, edit: &dyn Fn(String) -> String| {
+        let path = root.join(file);
+        let text = edit(std::fs::read_to_string(&path).expect("shipped file"));
+        let exp = microjet::experiment::parse(&text, &path).expect("valid");
+        file_regime_warnings(&exp)
+            .into_iter()
+            .filter(|w| w.contains("thermal diffusion time"))
+            .collect::<Vec<_>>()
+    };
+    let same = |s: String| s;
+    // The paper's isothermal Crook cavity at 1356 Hz: flagged, with the way to the
+    // other limit; the adiabatic variant is not.
+    let fig3 = thermal("fig3_orifice_radius.toml", &same);
+    assert_eq!(fig3.len(), 1, "{fig3:?}");
+    assert!(
+        fig3[0].contains("[cavity_not_isothermal]")
+            && fig3[0].contains("cavity_process = \"adiabatic\"")
+    );
+    assert!(thermal("fig3_adiabatic.toml", &same).is_empty());
+    // A 10 µm cavity of the same device (its Helmholtz period ~20× shorter, so a finer
+    // Δt): (H/2)²/α ≈ 1.2 µs, below a tenth of every period.
+    let shallow = thermal("fig3_orifice_radius.toml", &|s| {
+        s.replace("[device]\n", "[device]\ncavity_height_mm = 0.01\n")
+            .replace("steps_per_period = 200 ", "steps_per_period = 2000 ")
+    });
+    assert!(shallow.is_empty(), "{shallow:?}");
+}

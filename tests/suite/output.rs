@@ -478,3 +478,48 @@ fn rendering_into_a_missing_directory_names_the_path() {
     let err = render_png(&Figure::new("empty", ""), &target).expect_err("no directory");
     assert_eq!(err.path(), target);
 }
+
+#[test]
+fn a_study_compared_with_another_gets_their_shared_results_side_by_side() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let sections = dir.path().join("sections");
+    std::fs::create_dir_all(&sections).expect("sections");
+    std::fs::write(
+        sections.join("variant.md"),
+        "<!-- order: 2 -->\n## variant — a variant\n\n<!-- compare: base -->\n\nprose\n\n",
+    )
+    .expect("section");
+    std::fs::write(
+        sections.join("lonely.md"),
+        "<!-- order: 3 -->\n## lonely — no partner\n\n<!-- compare: absent -->\n\n",
+    )
+    .expect("section");
+    let results = run(
+        &[("base", StudyStatus::Ok), ("variant", StudyStatus::Ok)],
+        vec![
+            Quantity::new("base.radius_mm", 0.5, "mm"),
+            Quantity::new("base.only_here_hz", 1.0, "Hz"),
+            Quantity::new("variant.radius_mm", 0.4, "mm"),
+            Quantity::new("variant.only_there_hz", 1.0, "Hz"),
+        ],
+    );
+    let path = microjet::pipeline::write_report(dir.path(), &results, "").expect("report");
+    let md = std::fs::read_to_string(path).expect("read");
+    assert!(!md.contains("<!-- compare"), "marker left in:\n{md}");
+    assert!(
+        md.contains("*Compared with `base`:* `radius_mm` is 0.40000 mm here against 0.50000 mm there (-20.0 %)."),
+        "{md}"
+    );
+    assert!(
+        md.contains("| `radius_mm` | 0.40000 mm | 0.50000 mm | -20.0 % |"),
+        "{md}"
+    );
+    assert!(
+        !md.contains("| `only_here_hz` |") && !md.contains("| `only_there_hz` |"),
+        "only shared results are compared:\n{md}"
+    );
+    assert!(
+        md.contains("no result of `absent` with the same name"),
+        "{md}"
+    );
+}

@@ -35,6 +35,11 @@ pub struct ExperimentFile {
     /// (the projected-time limit is then lifted too; the memory limit stays).
     #[serde(default)]
     pub max_steps: Option<u64>,
+    /// Another study's id: the report follows this study's section with a table of the
+    /// results the two share (same name after the id), each with its relative change, so
+    /// a variant (e.g. an adiabatic cavity) states how far it moves the original's numbers.
+    #[serde(default)]
+    pub compare_with: Option<String>,
     /// The device simulated.
     pub device: DeviceSpec,
     /// Drive waveform.
@@ -149,6 +154,14 @@ pub struct ReferenceSpec {
     pub note: String,
 }
 
+/// A study id: non-empty, lowercase ASCII letters, digits and `_`.
+fn is_study_id(id: &str) -> bool {
+    !id.is_empty()
+        && id
+            .chars()
+            .all(|ch| ch.is_ascii_lowercase() || ch.is_ascii_digit() || ch == '_')
+}
+
 /// A study kind's table: it checks its own values and what it requires of the rest of
 /// the file (the drive it needs, the device sizes it sweeps within).
 pub trait KindTable {
@@ -160,12 +173,7 @@ impl ExperimentFile {
     /// The semantic checks of the whole file, table by table.
     pub fn check(&self, c: &mut Checker<'_>) {
         let f = self;
-        if f.id.is_empty()
-            || !f
-                .id
-                .chars()
-                .all(|ch| ch.is_ascii_lowercase() || ch.is_ascii_digit() || ch == '_')
-        {
+        if !is_study_id(&f.id) {
             c.push(
                 "id",
                 format!(
@@ -178,6 +186,17 @@ impl ExperimentFile {
             && n == 0
         {
             c.push("max_steps", "is 0; must be an integer >= 1");
+        }
+        if let Some(other) = &f.compare_with
+            && (other == &f.id || !is_study_id(other))
+        {
+            c.push(
+                "compare_with",
+                format!(
+                    "is {other:?}; must be the id of another study (lowercase letters, digits and `_`, not {:?})",
+                    f.id
+                ),
+            );
         }
         self.device.check(c, "device.");
         self.drive.check(c);
