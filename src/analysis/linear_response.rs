@@ -1,11 +1,12 @@
 //! The actuator linearised about rest and solved in the frequency domain: the same
 //! discretised plate, the isothermal cavity and an exact (Womersley) orifice, with e^{iωt}
-//! phasors. It is the small-amplitude limit the time-domain frequency sweeps must
+//! phasors (a Maxwell-slip orifice by [`crate::closed_form::slip`]). It is the small-amplitude limit the time-domain frequency sweeps must
 //! approach, and it separates the two oscillators the actuator is made of (plate mode 1
 //! and the cavity–orifice Helmholtz resonator) by switching the cavity's back-reaction
 //! on the plate off ([`Coupling::OneWay`]) or looking at the resonator alone
 //! ([`resonator_gain`]). Used by the `frequency_response` study and its tests.
 
+use crate::closed_form::slip::SlipWomersley;
 use crate::closed_form::womersley::Womersley;
 use crate::error::ModelError;
 use crate::model::device::Device;
@@ -52,14 +53,18 @@ struct CavityOrifice {
 impl CavityOrifice {
     fn new(device: &Device, omega: f64) -> Result<CavityOrifice, ModelError> {
         let air = device.air;
-        let y = Womersley::new(
+        let flow = Womersley::new(
             device.orifice.radius,
             air.ambient_density,
             air.kinematic_viscosity,
             omega,
             1.0,
-        )?
-        .mean_velocity_phasor();
+        )?;
+        // A slip wall (if any) by the Robin-wall closed form; no slip stays Womersley's.
+        let y = match device.orifice_slip {
+            None => flow.mean_velocity_phasor(),
+            Some(_) => SlipWomersley::new(flow, device.slip_length())?.mean_velocity_phasor(),
+        };
         let admittance = Complex::new(y.re, y.im);
         let length = device.orifice.length;
         let area = PI * device.orifice.radius.powi(2);

@@ -5,4 +5,5 @@
 
 pub mod helmholtz;
 pub mod plate;
+pub mod slip;
 pub mod womersley;

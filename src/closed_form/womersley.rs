@@ -29,7 +29,7 @@ const MAX_TERMS: usize = 300;
 
 /// Sums `Σ_{k≥k0} t_k·f(k)` for the series `t_0 = 1`, `t_k = t_{k−1}·w/(k(k+shift))`,
 /// stopping once the terms are past their peak (`k > |w|^{1/2}`) and negligible.
-fn series(w: Complex, shift: f64, k0: usize, f: impl Fn(usize) -> f64) -> Complex {
+pub(crate) fn series(w: Complex, shift: f64, k0: usize, f: impl Fn(usize) -> f64) -> Complex {
     let w_abs = w.abs();
     let mut term = Complex::ONE;
     let mut sum = if k0 == 0 {
@@ -165,7 +165,7 @@ impl Womersley {
 }
 
 /// `Re{phasor · e^{iθ}}`.
-fn rotate(phasor: Complex, theta: f64) -> f64 {
+pub(crate) fn rotate(phasor: Complex, theta: f64) -> f64 {
     phasor.re * theta.cos() - phasor.im * theta.sin()
 }
 

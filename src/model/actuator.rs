@@ -171,8 +171,13 @@ impl Actuator {
         let orifice = match config.environment {
             Environment::Vacuum => None,
             _ => {
-                let mut o =
-                    Orifice::new(device.orifice, device.air, config.orifice_nodes, config.dt)?;
+                let mut o = Orifice::with_slip(
+                    device.orifice,
+                    device.air,
+                    config.orifice_nodes,
+                    config.dt,
+                    device.orifice_slip,
+                )?;
                 o.set_compressible_terms(config.compressible_terms);
                 Some(o)
             }

@@ -17,6 +17,7 @@ mod flight_device;
 mod interrupt;
 mod library;
 mod orifice;
+mod orifice_slip;
 mod output;
 mod plate;
 mod record;

@@ -12,6 +12,7 @@
 
 use std::f64::consts::PI;
 
+use microjet::closed_form::slip::SlipWomersley;
 use microjet::closed_form::womersley::*;
 use microjet::error::ModelError;
 use microjet::model::air::Air;
@@ -19,19 +20,19 @@ use microjet::model::orifice::*;
 
 use crate::support::assert_second_order;
 
-const AIR: Air = Air::PAPER;
-const GEOMETRY: OrificeGeometry = OrificeGeometry {
+pub(crate) const AIR: Air = Air::PAPER;
+pub(crate) const GEOMETRY: OrificeGeometry = OrificeGeometry {
     radius: 0.5e-3,
     length: 1.6e-3,
 };
 
 /// Viscous time R²/ν, s.
-fn viscous_time() -> f64 {
+pub(crate) fn viscous_time() -> f64 {
     GEOMETRY.radius.powi(2) / AIR.kinematic_viscosity
 }
 
 /// Step input with ambient density at both levels and the given gauge pressures, Pa.
-fn ambient_density_input(gauge_old: f64, gauge_new: f64) -> OrificeStepInput {
+pub(crate) fn ambient_density_input(gauge_old: f64, gauge_new: f64) -> OrificeStepInput {
     OrificeStepInput {
         inlet_pressure_old: AIR.ambient_pressure + gauge_old,
         inlet_pressure_new: AIR.ambient_pressure + gauge_new,
@@ -43,7 +44,11 @@ fn ambient_density_input(gauge_old: f64, gauge_new: f64) -> OrificeStepInput {
 /// Steps with constant inputs until neither the mean nor the centre velocity changes by
 /// more than round-off for a few steps in a row (stiff modes ring under Crank–Nicolson, so
 /// one quiet step is not enough). Returns the number of steps taken.
-fn run_to_steady_state(orifice: &mut Orifice, input: &OrificeStepInput, max_steps: usize) -> usize {
+pub(crate) fn run_to_steady_state(
+    orifice: &mut Orifice,
+    input: &OrificeStepInput,
+    max_steps: usize,
+) -> usize {
     let mut quiet = 0;
     for step in 1..=max_steps {
         let mean_before = orifice.mean_velocity();
@@ -111,22 +116,35 @@ fn steady_poiseuille_matches_eq_25() {
 
 /// Complex amplitudes of the simulated centre and mean velocity and of Womersley's closed
 /// form for the same forcing.
-struct WomersleyRun {
-    centre: Complex,
-    centre_exact: Complex,
-    mean: Complex,
-    mean_exact: Complex,
+pub(crate) struct WomersleyRun {
+    pub(crate) centre: Complex,
+    pub(crate) centre_exact: Complex,
+    pub(crate) mean: Complex,
+    pub(crate) mean_exact: Complex,
 }
 
 /// Sinusoidal forcing at Womersley number `wo` with `n` nodes and `steps_per_period` steps,
 /// run from rest for `periods` periods, of which the last is analysed.
 fn womersley_run(wo: f64, n: usize, steps_per_period: usize, periods: usize) -> WomersleyRun {
-    let nu = AIR.kinematic_viscosity;
-    let rho = AIR.ambient_density;
+    womersley_run_with(AIR, None, wo, n, steps_per_period, periods)
+}
+
+/// [`womersley_run`] in gas `air` with wall condition `slip`, against the Robin-wall closed
+/// form when there is slip.
+pub(crate) fn womersley_run_with(
+    air: Air,
+    slip: Option<MaxwellSlip>,
+    wo: f64,
+    n: usize,
+    steps_per_period: usize,
+    periods: usize,
+) -> WomersleyRun {
+    let nu = air.kinematic_viscosity;
+    let rho = air.ambient_density;
     let omega = wo * wo * nu / GEOMETRY.radius.powi(2);
     let dt = 2.0 * PI / omega / steps_per_period as f64;
     let gauge_amplitude = 5.0; // Pa
-    let mut orifice = Orifice::new(GEOMETRY, AIR, n, dt).unwrap();
+    let mut orifice = Orifice::with_slip(GEOMETRY, air, n, dt, slip).unwrap();
     orifice.set_compressible_terms(false);
 
     // Forcing ΔP sin(ωt) starts from zero with the fluid at rest, so the stiff grid modes,
@@ -156,18 +174,25 @@ fn womersley_run(wo: f64, n: usize, steps_per_period: usize, periods: usize) -> 
         gauge_amplitude / GEOMETRY.length,
     )
     .unwrap();
+    let (centre_exact, mean_exact) = match slip {
+        None => (exact.velocity_phasor(0.0), exact.mean_velocity_phasor()),
+        Some(s) => {
+            let robin = SlipWomersley::new(exact, s.slip_length(air.mean_free_path)).unwrap();
+            (robin.velocity_phasor(0.0), robin.mean_velocity_phasor())
+        }
+    };
     // sin(ωt) = Re{−i e^{iωt}}: rotate the cosine-forced phasors by −90°.
     let minus_i = Complex::new(0.0, -1.0);
     WomersleyRun {
         centre,
-        centre_exact: exact.velocity_phasor(0.0) * minus_i,
+        centre_exact: centre_exact * minus_i,
         mean,
-        mean_exact: exact.mean_velocity_phasor() * minus_i,
+        mean_exact: mean_exact * minus_i,
     }
 }
 
 /// (amplitude ratio − 1, phase error in degrees, complex relative error).
-fn compare(got: Complex, want: Complex) -> (f64, f64, f64) {
+pub(crate) fn compare(got: Complex, want: Complex) -> (f64, f64, f64) {
     (
         got.abs() / want.abs() - 1.0,
         (got / want).arg().to_degrees(),
@@ -177,7 +202,7 @@ fn compare(got: Complex, want: Complex) -> (f64, f64, f64) {
 
 /// Periods from rest until the slowest mode, decaying as exp(−j₀₁² ν t/R²), is below 1e−8
 /// of its start, plus the analysed period.
-fn settling_periods(wo: f64) -> usize {
+pub(crate) fn settling_periods(wo: f64) -> usize {
     let decay_per_period = 2.404_825_557_695_773_f64.powi(2) * 2.0 * PI / (wo * wo);
     (8.0 * 10.0_f64.ln() / decay_per_period).ceil() as usize + 1
 }

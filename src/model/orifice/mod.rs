@@ -38,15 +38,20 @@
 //! [`Orifice::commit`] are the plain step at a given inlet state.
 //!
 //! The rows of the system (stencil, wall condition, compressibility terms) are written in
-//! one place, `Orifice::factor_eliminate`; the wall node is not an unknown (no slip).
+//! one place, `Orifice::factor_eliminate`; the wall node is not an unknown: with no slip
+//! (the paper's wall, the default) it is zero, with Maxwell slip ([`slip`],
+//! [`Orifice::with_slip`]) a fixed linear combination of the two nodes next to it, folded
+//! into the last row's stencil.
 
 use crate::error::{Result, require_grid, require_positive};
 use crate::model::air::Air;
 use crate::model::lanes::Lanes;
 use crate::model::tridiagonal::Twisted;
 
+pub mod slip;
 mod step;
 
+pub use slip::MaxwellSlip;
 use step::PairStencil;
 
 /// Smallest accepted grid: the axis node, one interior node and the wall node.
@@ -107,6 +112,11 @@ pub struct Orifice {
     /// μ, Pa·s.
     viscosity: f64,
     compressible: bool,
+    /// The wall condition: `None` no slip, else Maxwell slip.
+    slip: Option<MaxwellSlip>,
+    /// `(c_near, c_far)` of the wall value `u_w = c_near·u_{N−2} + c_far·u_{N−3}` (zero
+    /// without slip).
+    wall: (f64, f64),
     /// Node radii, m (length N; the last node is the wall).
     radii: Vec<f64>,
     /// The constant part of each pair of rows of the step's system (see [`step`]).
@@ -166,50 +176,31 @@ impl Orifice {
     /// [`ModelError::InvalidParameter`](crate::error::ModelError::InvalidParameter) named
     /// `orifice_radius`, `orifice_length`, `n_points`, `dt`, or the offending [`Air`] field.
     pub fn new(geometry: OrificeGeometry, air: Air, n_points: usize, dt: f64) -> Result<Orifice> {
+        Orifice::with_slip(geometry, air, n_points, dt, None)
+    }
+
+    /// [`Orifice::new`] with a wall condition: `None` is the paper's no-slip wall (the
+    /// same solver, bit for bit), `Some` Maxwell's first-order slip with the slip length
+    /// ((2 − σ)/σ)·λ of `air`'s mean free path ([`slip`]); a σ outside (0, 1] is
+    /// reported as `orifice_slip.accommodation`.
+    pub fn with_slip(
+        geometry: OrificeGeometry,
+        air: Air,
+        n_points: usize,
+        dt: f64,
+        slip: Option<MaxwellSlip>,
+    ) -> Result<Orifice> {
         require_positive("orifice_radius", geometry.radius)?;
         require_positive("orifice_length", geometry.length)?;
         let n = require_grid("n_points", n_points, MIN_POINTS, MAX_POINTS)?;
         require_positive("dt", dt)?;
         air.validate()?;
+        if let Some(s) = &slip {
+            s.validate()?;
+        }
 
-        let intervals = n - 1;
-        let dr = geometry.radius / intervals as f64;
-        let radii: Vec<f64> = (0..n)
-            .map(|j| {
-                if j == intervals {
-                    // Exactly R, so the wall sits where the closed forms put it.
-                    geometry.radius
-                } else {
-                    j as f64 * dr
-                }
-            })
-            .collect();
-
-        // Laplacian stencil times Δt/2 and quadrature weight of each unknown: the wall node
-        // is not one (no slip), so the last row has no upper neighbour.
-        let half_dt_over_dr2 = 0.5 * dt / (dr * dr);
-        let m = intervals;
-        let rows: Vec<[f64; 4]> = (0..m)
-            .map(|j| {
-                let weight =
-                    2.0 * dr * composite_weight(j, intervals) * radii[j] / geometry.radius.powi(2);
-                let (lower, diag, upper) = if j == 0 {
-                    // Axis: symmetric limit ∇²u = 2u''(0), with the ghost node u_{−1} = u_1.
-                    (0.0, -4.0, 4.0)
-                } else {
-                    // u'' + u'/r with r_j = jΔr: the 1/r term becomes ±1/(2j) on the neighbours.
-                    let k = 0.5 / j as f64;
-                    (1.0 - k, -2.0, 1.0 + k)
-                };
-                let upper = if j + 1 == m { 0.0 } else { upper };
-                [
-                    lower * half_dt_over_dr2,
-                    diag * half_dt_over_dr2,
-                    upper * half_dt_over_dr2,
-                    weight,
-                ]
-            })
-            .collect();
+        let (radii, rows, wall) = grid_rows(geometry, air, n, dt, slip);
+        let m = rows.len();
         let system = Twisted::new(m);
         let layout = system.layout();
         let stencil = PairStencil::build(&layout, &rows);
@@ -223,6 +214,8 @@ impl Orifice {
             inv_ambient_density: 1.0 / air.ambient_density,
             viscosity: air.dynamic_viscosity(),
             compressible: true,
+            slip,
+            wall,
             radii,
             stencil,
             middle_stencil: rows[layout.middle],
@@ -296,11 +289,101 @@ impl Orifice {
         self.radii.len()
     }
 
+    /// The wall condition: `None` for no slip (the default), else Maxwell slip.
+    pub fn slip(&self) -> Option<MaxwellSlip> {
+        self.slip
+    }
+
+    /// Wall slip length ℓ_s, m (0 without slip).
+    pub fn slip_length(&self) -> f64 {
+        self.slip
+            .map_or(0.0, |s| s.slip_length(self.air.mean_free_path))
+    }
+
     /// Knudsen number Kn = λ/L of Eq. (6), with L the orifice diameter as in the paper;
     /// the continuum model (no slip) holds for Kn < 0.01.
     pub fn knudsen_number(&self) -> f64 {
         self.air.mean_free_path / (2.0 * self.geometry.radius)
     }
+}
+
+/// Node radii, the constant rows (Laplacian stencil times Δt/2 with the axis and wall
+/// conditions, and quadrature weight) of the N − 1 unknowns, and the slip wall's
+/// coefficients (zero without slip).
+fn grid_rows(
+    geometry: OrificeGeometry,
+    air: Air,
+    n: usize,
+    dt: f64,
+    slip: Option<MaxwellSlip>,
+) -> (Vec<f64>, Vec<[f64; 4]>, (f64, f64)) {
+    let intervals = n - 1;
+    let dr = geometry.radius / intervals as f64;
+    let radii: Vec<f64> = (0..n)
+        .map(|j| {
+            if j == intervals {
+                // Exactly R, so the wall sits where the closed forms put it.
+                geometry.radius
+            } else {
+                j as f64 * dr
+            }
+        })
+        .collect();
+
+    // Laplacian stencil times Δt/2 and quadrature weight of each unknown: the wall node
+    // is not one (no slip), so the last row has no upper neighbour.
+    let half_dt_over_dr2 = 0.5 * dt / (dr * dr);
+    let m = intervals;
+    let mut rows: Vec<[f64; 4]> = (0..m)
+        .map(|j| {
+            let weight =
+                2.0 * dr * composite_weight(j, intervals) * radii[j] / geometry.radius.powi(2);
+            let (lower, diag, upper) = if j == 0 {
+                // Axis: symmetric limit ∇²u = 2u''(0), with the ghost node u_{−1} = u_1.
+                (0.0, -4.0, 4.0)
+            } else {
+                // u'' + u'/r with r_j = jΔr: the 1/r term becomes ±1/(2j) on the neighbours.
+                let k = 0.5 / j as f64;
+                (1.0 - k, -2.0, 1.0 + k)
+            };
+            let upper = if j + 1 == m { 0.0 } else { upper };
+            [
+                lower * half_dt_over_dr2,
+                diag * half_dt_over_dr2,
+                upper * half_dt_over_dr2,
+                weight,
+            ]
+        })
+        .collect();
+    let wall = match slip {
+        Some(s) => {
+            let wall = slip::wall_coefficients(s.slip_length(air.mean_free_path), dr);
+            let wall_weight = 2.0 * dr * composite_weight(intervals, intervals) / geometry.radius;
+            fold_slip_wall(&mut rows, wall, wall_weight, half_dt_over_dr2);
+            wall
+        }
+        None => (0.0, 0.0),
+    };
+    (radii, rows, wall)
+}
+
+/// Folds the slip wall value `u_w = c_near·u_{N−2} + c_far·u_{N−3}` into the rows: the
+/// last row's upper neighbour (the wall, (1 + 1/(2j))·Δt/(2Δr²) in the no-slip stencil,
+/// where it is dropped) moves onto its diagonal and lower entries, and the wall's
+/// quadrature weight (`wall_weight`, 2Δr·w_{N−1}/R) onto the weights of those two nodes,
+/// so the mean includes u_w.
+fn fold_slip_wall(
+    rows: &mut [[f64; 4]],
+    (c_near, c_far): (f64, f64),
+    wall_weight: f64,
+    half_dt_over_dr2: f64,
+) {
+    let last = rows.len() - 1;
+    let upper = (1.0 + 0.5 / last as f64) * half_dt_over_dr2;
+    rows[last][1] += upper * c_near;
+    rows[last][0] += upper * c_far;
+    rows[last][3] += wall_weight * c_near;
+    rows[last - 1][3] += wall_weight * c_far;
 }
 
 /// Eq. (10): outlet velocity from the inlet velocity and the rate of change of inlet density

@@ -6,8 +6,9 @@
 //! divided by ν: its off-diagonal entries are then the constant stencil (precomputed with
 //! their products, see [`PairStencil`]), and only the diagonal and the right-hand side are
 //! formed in a step. The rows (stencil, axis and wall conditions, compressibility terms)
-//! are written in one place, [`Orifice::factor_eliminate`]; the wall value is fixed (no
-//! slip), so the wall node is not an unknown.
+//! are written in one place, [`Orifice::factor_eliminate`]; the wall node is not an
+//! unknown: zero with no slip, and with Maxwell slip a fixed combination of its two
+//! neighbours already folded into the stencil ([`super::slip`]).
 
 use std::f64::consts::PI;
 
@@ -247,6 +248,11 @@ impl Orifice {
             self.profile[bottom] = v.bottom();
         }
         self.profile[layout.middle] = u[last].top();
+        if self.slip.is_some() {
+            let n = self.profile.len();
+            let (near, far) = self.wall;
+            self.profile[n - 1] = near * self.profile[n - 2] + far * self.profile[n - 3];
+        }
         self.mean_committed = mean;
         self.pending = Pending::None;
     }
@@ -295,7 +301,7 @@ impl Orifice {
     /// (1 − bΔt/2 + aΔt u_j)/ν − L_jj (that is (1 − (Δt/2)(ν∇²|_jj + b − 2a u_j))/ν), and
     /// right-hand side Δt·F(u^n)/ν = 2(Lu)_j + Δt(s + b u_j − a u_j²)/ν. The axis row's
     /// lower entry and the last row's upper entry are zero: the axis ghost and the fixed
-    /// wall value drop out (this is where a slip condition would make the wall a row).
+    /// wall value drop out (a slip wall is already in the last row's stencil).
     #[inline(always)]
     fn factor_eliminate(&mut self, c: &StepCoefficients) -> f64 {
         let dt = self.dt;
