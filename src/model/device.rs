@@ -13,7 +13,8 @@ use crate::error::{ModelError, Result, require_non_negative, require_positive};
 use crate::model::air::Air;
 use crate::model::laminate::{Laminate, Material, SectionProperties};
 use crate::model::modal::fundamental_mode;
-use crate::model::orifice::OrificeGeometry;
+use crate::model::orifice::slip::MAX_SLIP_KNUDSEN;
+use crate::model::orifice::{MaxwellSlip, OrificeGeometry};
 use crate::model::plate::{Plate, PlateSpec};
 use std::f64::consts::PI;
 
@@ -84,6 +85,10 @@ pub struct Device {
     pub orifice: OrificeGeometry,
     /// The gas.
     pub air: Air,
+    /// The orifice's wall condition: `None` no slip (the paper's, the default), or
+    /// Maxwell's first-order slip ([`crate::model::orifice::slip`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orifice_slip: Option<MaxwellSlip>,
 }
 
 /// A condition under which the model's assumptions weaken; the run goes on.
@@ -124,6 +129,7 @@ impl Device {
                 length: 1.6e-3,
             },
             air: Air::PAPER,
+            orifice_slip: None,
         }
     }
 
@@ -167,6 +173,7 @@ impl Device {
                 length: 10.0 * g,
             },
             air: Air::PAPER,
+            orifice_slip: None,
         };
         device.validate()?;
         Ok(device)
@@ -248,21 +255,40 @@ impl Device {
                 ),
             });
         }
+        if let Some(s) = &self.orifice_slip {
+            s.validate()?;
+        }
         self.air.validate()
+    }
+
+    /// Knudsen number λ/(2R_o) of the orifice (Eq. 6, on the diameter as in the paper).
+    pub fn knudsen_number(&self) -> f64 {
+        self.air.mean_free_path / (2.0 * self.orifice.radius)
+    }
+
+    /// Wall slip length ℓ_s of the orifice, m (0 without slip).
+    pub fn slip_length(&self) -> f64 {
+        self.orifice_slip
+            .map_or(0.0, |s| s.slip_length(self.air.mean_free_path))
     }
 
     /// Physical-regime warnings (Kn, orifice-to-cap area, fully developed flow).
     pub fn warnings(&self) -> Vec<Warning> {
         let mut out = vec![];
-        let kn = self.air.mean_free_path / (2.0 * self.orifice.radius);
-        if kn > 0.1 {
+        let kn = self.knudsen_number();
+        if kn > MAX_SLIP_KNUDSEN {
             out.push(Warning {
                 code: "knudsen_transition".into(),
-                message: format!(
-                    "Kn = {kn:.3} > 0.1 (transition regime): the continuum orifice model is invalid"
-                ),
+                message: match self.orifice_slip {
+                    None => format!(
+                        "Kn = {kn:.3} > 0.1 (transition regime): the continuum orifice model is invalid"
+                    ),
+                    Some(_) => format!(
+                        "Kn = {kn:.3} > {MAX_SLIP_KNUDSEN} (transition regime): beyond first-order Maxwell slip's validity, the orifice flow is uncertain by O(Kn²)"
+                    ),
+                },
             });
-        } else if kn > 0.01 {
+        } else if kn > 0.01 && self.orifice_slip.is_none() {
             out.push(Warning {
                 code: "knudsen_slip".into(),
                 message: format!("Kn = {kn:.4} > 0.01 (slip regime, Eq. 6): no-slip walls overestimate the orifice's resistance"),

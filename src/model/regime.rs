@@ -1,8 +1,11 @@
 //! Where the model's assumptions weaken for one device under one drive — computed
 //! in one place, so every study reports the same warnings with the same thresholds.
 //!
-//! * the device's own checks ([`Device::warnings`]): Knudsen number (slip > 0.01,
-//!   transition > 0.1), orifice area vs cavity cap, l/R_o for fully developed flow;
+//! * the device's own checks ([`Device::warnings`]): Knudsen number λ/(2R_o) (no-slip
+//!   walls: slip regime > 0.01, transition > 0.1; a Maxwell-slip orifice,
+//!   [`crate::model::orifice::slip`], models the slip regime, so it warns only above
+//!   [`MAX_SLIP_KNUDSEN`](crate::model::orifice::slip::MAX_SLIP_KNUDSEN) = 0.1), orifice
+//!   area vs cavity cap, l/R_o for fully developed flow;
 //! * the time step against the periods it must resolve: plate mode 1 (from the banded
 //!   inverse iteration, cheap on any grid), the Helmholtz period (Eq. 13) when the gas
 //!   is simulated, and the drive period of a sine;
@@ -178,6 +181,27 @@ mod tests {
         d.orifice.radius = 1e-6;
         let w = regime_warnings(&d, &conditions(20.0, None));
         assert!(codes(&w).contains(&"knudsen_slip"), "{w:?}");
+    }
+
+    #[test]
+    fn a_slip_orifice_warns_only_beyond_the_slip_regime() {
+        use crate::model::orifice::MaxwellSlip;
+        let mut d = Device::crook();
+        let c = conditions(20.0, None);
+        // Kn = 0.05: the slip regime, warned about with no-slip walls only.
+        d.orifice.radius = d.air.mean_free_path / (2.0 * 0.05);
+        assert!(codes(&regime_warnings(&d, &c)).contains(&"knudsen_slip"));
+        d.orifice_slip = Some(MaxwellSlip::DIFFUSE);
+        let w = regime_warnings(&d, &c);
+        assert!(!codes(&w).iter().any(|c| c.starts_with("knudsen")), "{w:?}");
+        // Kn = 0.2: beyond first-order slip.
+        d.orifice.radius = d.air.mean_free_path / (2.0 * 0.2);
+        let w = regime_warnings(&d, &c);
+        assert!(codes(&w).contains(&"knudsen_transition"), "{w:?}");
+        assert!(
+            w.iter().any(|w| w.message.contains("Maxwell slip")),
+            "{w:?}"
+        );
     }
 
     #[test]
