@@ -81,6 +81,7 @@ impl DesignProblem {
     /// Builds the problem: plate laws from the solver and the constraint list.
     pub fn new(requirements: Requirements) -> Result<DesignProblem, DesignError> {
         requirements.template.validate()?;
+        check_slip_knudsen(&requirements)?;
         let laws = PlateLaws::from_solver(&requirements.template, requirements.diaphragm_nodes)?;
         Ok(DesignProblem::with_laws(requirements, laws))
     }
@@ -279,6 +280,24 @@ impl DesignProblem {
         d.validate()?;
         d.diaphragm.damping = r.damping_factor * d.critical_damping(r.diaphragm_nodes)?;
         Ok(d)
+    }
+}
+
+/// A Maxwell-slip template may relax the Knudsen bound to first-order slip's validity,
+/// no further (beyond, the orifice model the design optimises does not hold).
+fn check_slip_knudsen(r: &Requirements) -> Result<(), DesignError> {
+    use crate::model::orifice::slip::MAX_SLIP_KNUDSEN;
+    match r.max_knudsen {
+        Some(k) if r.template.orifice_slip.is_some() && !(k <= MAX_SLIP_KNUDSEN) => {
+            Err(DesignError::Model(ModelError::InvalidParameter {
+                name: "max_knudsen",
+                value: k,
+                allowed: format!(
+                    "<= {MAX_SLIP_KNUDSEN} with a Maxwell-slip orifice (first-order slip's validity)"
+                ),
+            }))
+        }
+        _ => Ok(()),
     }
 }
 

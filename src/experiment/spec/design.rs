@@ -202,6 +202,7 @@ pub struct DesignBruteForceSpec {
 impl KindTable for DesignSpec {
     fn check(&self, f: &ExperimentFile, c: &mut Checker<'_>) {
         self.requirements.check(c);
+        self.check_slip_knudsen(f, c);
         self.check_flight(c);
         self.bounds.check(c);
         c.count("design.max_refinements", self.max_refinements, 1, 10_000);
@@ -236,6 +237,25 @@ impl KindTable for DesignSpec {
 }
 
 impl DesignSpec {
+    /// With a Maxwell-slip orifice (`device.orifice_slip`) the Knudsen bound may rise
+    /// from the continuum 0.01 to first-order slip's validity
+    /// ([`MAX_SLIP_KNUDSEN`](crate::model::orifice::slip::MAX_SLIP_KNUDSEN)), no further:
+    /// beyond it the model the design optimises is not valid.
+    fn check_slip_knudsen(&self, f: &ExperimentFile, c: &mut Checker<'_>) {
+        use crate::model::orifice::slip::MAX_SLIP_KNUDSEN;
+        if let Some(k) = self.requirements.max_knudsen
+            && f.device.effective().orifice_slip.is_some()
+            && k > MAX_SLIP_KNUDSEN
+        {
+            c.push(
+                "design.requirements.max_knudsen",
+                format!(
+                    "is {k}; with device.orifice_slip it must be <= {MAX_SLIP_KNUDSEN} (first-order Maxwell slip holds in the slip regime, Kn < 0.1; beyond is the transition regime)"
+                ),
+            );
+        }
+    }
+
     /// `[design.confirmation]` needs `[design.verification]`; `[design.power]` needs the
     /// confirmation and belongs to the `actuator` study.
     fn check_confirmation(&self, c: &mut Checker<'_>) {

@@ -14,7 +14,7 @@ use crate::library::materials::{PiezoProperties, material, piezoceramic};
 use crate::model::cavity::CavityProcess;
 use crate::model::device::{Device, Diaphragm, Piezo};
 use crate::model::laminate::Material;
-use crate::model::orifice::OrificeGeometry;
+use crate::model::orifice::{MaxwellSlip, OrificeGeometry};
 
 /// What the device file says beyond the core's [`Device`]: the PZT's electrical
 /// constants and the gas's thermodynamic state (reported by the studies, used by the
@@ -125,6 +125,10 @@ fn undamped(e: &DeviceSpec) -> Result<Device, ModelError> {
             length: len("orifice_length", e.orifice_length_mm, -3)?,
         },
         air: gas(e)?.air,
+        orifice_slip: e
+            .orifice_slip
+            .map(|s| MaxwellSlip::new(s.accommodation))
+            .transpose()?,
     })
 }
 

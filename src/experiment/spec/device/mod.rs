@@ -53,6 +53,16 @@ pub enum CavityProcessName {
     Polytropic,
 }
 
+/// Maxwell slip at the orifice wall (`orifice_slip = { accommodation = 0.9 }`): the
+/// wall condition u_w = −ℓ_s ∂u/∂r with ℓ_s = ((2 − σ)/σ)λ
+/// ([`crate::model::orifice::slip`]). Absent: no slip, the paper's wall.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OrificeSlipSpec {
+    /// Tangential-momentum accommodation coefficient σ, in (0, 1] (1: diffuse walls).
+    pub accommodation: f64,
+}
+
 /// Sizes as multiples of the scale g (a g-scaled family of devices).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -164,6 +174,8 @@ pub struct DeviceSpec {
     pub cavity_process: Option<CavityProcessName>,
     /// Polytropic index n of `cavity_process = "polytropic"`, in [1, γ].
     pub polytropic_index: Option<f64>,
+    /// Maxwell slip at the orifice wall (default: none, no slip).
+    pub orifice_slip: Option<OrificeSlipSpec>,
 }
 
 impl DeviceSpec {
@@ -205,6 +217,16 @@ impl DeviceSpec {
             for (name, v) in per_g.entries() {
                 c.positive(&f(&format!("per_g.{name}")), v);
             }
+        }
+        if let Some(v) = d.orifice_slip.map(|s| s.accommodation)
+            && !(v.is_finite() && v > 0.0 && v <= 1.0)
+        {
+            c.push(
+                f("orifice_slip.accommodation"),
+                format!(
+                    "is {v}; must be in (0, 1] (tangential-momentum accommodation σ: 1 = diffuse walls, ~0.8-1 on engineering surfaces)"
+                ),
+            );
         }
         c.non_negative(&f("piezo_radius_mm"), d.piezo_radius_mm);
         c.non_negative(&f("structural_damping"), d.structural_damping);

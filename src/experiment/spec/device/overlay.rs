@@ -126,6 +126,7 @@ impl DeviceSpec {
             gas_gamma: pick(&t.gas_gamma, &gas.gas_gamma),
             cavity_process: pick(&t.cavity_process, &b.cavity_process),
             polytropic_index: pick(&t.polytropic_index, &process.polytropic_index),
+            orifice_slip: pick(&t.orifice_slip, &b.orifice_slip),
         }
     }
 
