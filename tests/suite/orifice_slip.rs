@@ -93,19 +93,21 @@ fn slip_run(knudsen: f64, sigma: f64, wo: f64, n: usize, steps: usize) -> Womers
 
 #[test]
 fn slip_womersley_production_grid() {
-    for (kn, sigma, wo) in [
-        (KNUDSEN, SIGMA, 3.0),
-        (0.1, 0.5, 3.0),
-        (KNUDSEN, SIGMA, 10.0),
+    // At Wo = 10 the Stokes layer is 0.14 R thick and a sliding wall carries much of the
+    // mean: the one-sided wall derivative needs N = 80 for 0.1 % (N = 40: 0.13 %).
+    for (kn, sigma, wo, n) in [
+        (KNUDSEN, SIGMA, 3.0, 40),
+        (0.1, 0.5, 3.0, 40),
+        (KNUDSEN, SIGMA, 10.0, 80),
     ] {
-        let run = slip_run(kn, sigma, wo, 40, 200);
+        let run = slip_run(kn, sigma, wo, n, 200);
         for (what, got, want) in [
             ("centre", run.centre, run.centre_exact),
             ("mean", run.mean, run.mean_exact),
         ] {
             let (amp, phase, _) = compare(got, want);
             println!(
-                "slip Womersley Kn {kn} σ {sigma} Wo {wo} N 40 {what}: amplitude {amp:+.2e}, phase {phase:+.4}°"
+                "slip Womersley Kn {kn} σ {sigma} Wo {wo} N {n} {what}: amplitude {amp:+.2e}, phase {phase:+.4}°"
             );
             assert!(
                 amp.abs() < 1e-3 && phase.abs() < 0.1,
