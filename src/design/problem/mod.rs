@@ -288,7 +288,7 @@ impl DesignProblem {
 fn check_slip_knudsen(r: &Requirements) -> Result<(), DesignError> {
     use crate::model::orifice::slip::MAX_SLIP_KNUDSEN;
     match r.max_knudsen {
-        Some(k) if r.template.orifice_slip.is_some() && !(k <= MAX_SLIP_KNUDSEN) => {
+        Some(k) if r.template.orifice_slip.is_some() && (k.is_nan() || k > MAX_SLIP_KNUDSEN) => {
             Err(DesignError::Model(ModelError::InvalidParameter {
                 name: "max_knudsen",
                 value: k,
