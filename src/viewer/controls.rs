@@ -16,10 +16,6 @@ impl Viewer {
         ui.heading("Parameters");
         let state = &mut self.states[i];
         editor_ui(ui, state);
-        if let Some(run) = &state.run {
-            progress_ui(ui, run);
-        }
-        notice_ui(ui, &state.notice);
         self.export_ui(ui, i);
         #[cfg(feature = "rerun")]
         self.rerun_ui(ui, i);
@@ -139,14 +135,13 @@ fn export(fig: &Figure, dir: &Path, ext: &str) -> Result<PathBuf, String> {
     r.map(|_| path).map_err(|e| e.to_string())
 }
 
-/// The parameters (locked while a run goes on), Run and Reset.
+/// Run and Reset, whether the parameters run (and why not), then the parameters
+/// (locked while a run goes on). The buttons come first so that they stay in view
+/// above a long device table.
 fn editor_ui(ui: &mut Ui, state: &mut StudyState) {
     let running = state.run.is_some();
     match &mut state.editor {
         Ok(editor) => {
-            ui.add_enabled_ui(!running, |ui| {
-                editor.ui(ui);
-            });
             ui.horizontal(|ui| {
                 let runnable = editor.experiment().is_ok() && !running;
                 if ui
@@ -166,8 +161,17 @@ fn editor_ui(ui: &mut Ui, state: &mut StudyState) {
                     editor.reset();
                 }
             });
+            if let Some(run) = &state.run {
+                progress_ui(ui, run);
+            }
+            notice_ui(ui, &state.notice);
+            editor.status_ui(ui);
+            ui.add_enabled_ui(!running, |ui| {
+                editor.ui(ui);
+            });
         }
         Err(e) => {
+            notice_ui(ui, &state.notice);
             ui.colored_label(RED, format!("No parameters: {e}"));
         }
     }

@@ -200,6 +200,18 @@ impl Viewer {
         }
     }
 
+    /// The device panel's rows of the selected study, as shown (empty without a
+    /// usable file).
+    pub fn device_rows(&self) -> Vec<params::device_rows::DeviceRow> {
+        let Some(i) = self.selected else {
+            return vec![];
+        };
+        match &self.states[i].editor {
+            Ok(editor) => editor.device_rows(),
+            Err(_) => vec![],
+        }
+    }
+
     /// The text of a study in the list.
     pub fn list_label(entry: &StudyEntry) -> String {
         format!("{}: {}", entry.id, entry.title)
@@ -261,7 +273,7 @@ impl Viewer {
         if let Some(i) = self.selected {
             egui::Panel::right("viewer_controls")
                 .resizable(true)
-                .default_size(360.0)
+                .default_size(470.0)
                 .show(ui, |ui| {
                     egui::ScrollArea::vertical().show(ui, |ui| self.controls_ui(ui, i));
                 });

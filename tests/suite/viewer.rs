@@ -7,7 +7,7 @@
 use crate::support;
 
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use microjet::viewer::plot::format_value;
 use microjet::viewer::{Viewer, ViewerConfig};
 use std::time::Duration;
@@ -23,7 +23,9 @@ fn viewer(p: &Project) -> Viewer {
 
 fn harness(v: Viewer) -> Harness<'static, Viewer> {
     Harness::builder()
-        .with_size(egui::vec2(1700.0, 1300.0))
+        // Tall enough that the whole right panel (the device table, then export) is in view:
+        // a widget scrolled out of view cannot be clicked.
+        .with_size(egui::vec2(1700.0, 2200.0))
         .build_ui_state(|ui, v: &mut Viewer| v.ui(ui), v)
 }
 
@@ -393,4 +395,245 @@ fn a_tolerance_study_runs_with_progress_and_cancels() {
         !h.state().running()
     });
     assert!(has_label_containing(&h, "Run cancelled"));
+}
+
+use microjet::viewer::params::device_rows::{RowValue, Source};
+
+/// The device panel's row `label`: its value and the text of its source.
+fn device_row(h: &Harness<'_, Viewer>, label: &str) -> (RowValue, String) {
+    let rows = h.state().device_rows();
+    let row = rows
+        .iter()
+        .find(|r| r.label == label)
+        .unwrap_or_else(|| panic!("no device row {label:?}"));
+    (row.value.clone(), row.source.text())
+}
+
+/// Picks `choice` in the combo box labelled `label`.
+fn choose(h: &mut Harness<'_, Viewer>, label: &str, choice: &str) {
+    h.get_by_label(label).click();
+    h.run();
+    h.get_by_label(choice).click();
+    h.run();
+}
+
+/// Runs the selected study from the window and returns the numbers it shows.
+fn run_in_window(h: &mut Harness<'_, Viewer>) -> Vec<microjet::output::Quantity> {
+    h.get_by_label("Run").click();
+    h.step();
+    assert!(h.state().running(), "the run is in the background");
+    wait_until(h, "the run to finish", |h| !h.state().running());
+    assert!(has_label_containing(h, "Run finished"));
+    h.state().shown_quantities().to_vec()
+}
+
+/// The quantities of `text` loaded and run as an experiment file at `path`.
+fn run_file(text: &str, path: &std::path::Path) -> Vec<microjet::output::Quantity> {
+    let exp = microjet::experiment::parse(text, path).unwrap_or_else(|e| panic!("{e}"));
+    support::run_study(&exp).quantities
+}
+
+fn assert_same_numbers(a: &[microjet::output::Quantity], b: &[microjet::output::Quantity]) {
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        assert_eq!(x.id, y.id);
+        assert_eq!(x.value.to_bits(), y.value.to_bits(), "{}", x.id);
+    }
+}
+
+#[test]
+fn the_device_panel_lists_the_crook_preset_exactly() {
+    let (p, _) = support::project(true);
+    let h = first_study_open(&p);
+    let preset = "preset crook.toml";
+    let (brass, pzt, air) = ("library: brass", "library: pzt_5a", "library: air");
+    let air_model = microjet::model::air::Air::PAPER;
+    let temperature = air_model.ambient_pressure
+        / (air_model.ambient_density * microjet::library::gases::AIR_GAS_CONSTANT);
+    assert!((temperature - 288.153).abs() < 1e-3);
+    let mu = 15e-6 * 1.225 * 1e6;
+    let n = |v: f64| RowValue::Number(v);
+    let name = |s: &str| RowValue::Name(s.into());
+    let expected = [
+        ("diaphragm radius R_d", n(12.7), "mm", preset),
+        ("diaphragm thickness t_d", n(100.0), "µm", preset),
+        ("PZT radius R_p", n(11.0), "mm", preset),
+        ("PZT thickness t_p", n(100.0), "µm", preset),
+        ("cavity height H", n(2.0), "mm", preset),
+        ("orifice radius R_o", n(0.5), "mm", preset),
+        ("orifice length l", n(1.6), "mm", preset),
+        ("structural damping d", n(7000.0), "N·s/m³", preset),
+        ("diaphragm material", name("brass"), "", preset),
+        ("Young's modulus E_d", n(110.0), "GPa", brass),
+        ("Poisson ratio ν_d", n(0.35), "", brass),
+        ("density ρ_d", n(8520.0), "kg/m³", brass),
+        ("PZT material", name("pzt_5a"), "", preset),
+        ("Young's modulus E_p", n(63.0), "GPa", pzt),
+        ("Poisson ratio ν_p", n(0.3), "", pzt),
+        ("density ρ_p", n(7600.0), "kg/m³", pzt),
+        ("|d31|", n(171.0), "pm/V", pzt),
+        ("free permittivity ε₃₃^T/ε₀", n(1700.0), "", pzt),
+        ("loss tangent tan δ", n(0.02), "", pzt),
+        ("gas", name("air"), "", preset),
+        ("kinematic viscosity ν", n(15.0), "mm²/s", air),
+        ("density ρ_a", n(1.225), "kg/m³", air),
+        ("pressure P_a", n(101_325.0), "Pa", air),
+        ("temperature T", n(temperature), "K", air),
+        ("dynamic viscosity μ", n(mu), "µPa·s", "μ = ν ρ_a"),
+        ("ratio of specific heats γ", n(1.4), "", air),
+        ("mean free path λ", n(0.065), "µm", air),
+        (
+            "cavity process",
+            name("isothermal"),
+            "",
+            "default (the paper's)",
+        ),
+        ("polytropic index n", n(1.0), "", "isothermal: n = 1"),
+    ];
+    let rows = h.state().device_rows();
+    let listed: Vec<_> = rows
+        .iter()
+        .map(|r| (r.label, r.value.clone(), r.unit, r.source.text()))
+        .collect();
+    let expected: Vec<_> = expected
+        .iter()
+        .map(|(l, v, u, s)| (*l, v.clone(), *u, s.to_string()))
+        .collect();
+    assert_eq!(listed, expected);
+    // The window shows them: each number in the widget labelled by its row, each
+    // source beside it, the library's citation behind a library source.
+    for (label, value, _, _) in &expected {
+        if let (RowValue::Number(v), true) = (value, label.contains("polytropic")) {
+            assert!(has_label(&h, &format_value(*v)), "{label}");
+        } else if let RowValue::Number(v) = value
+            && !label.starts_with("dynamic")
+        {
+            let shown = h.get_by_label(label).accesskit_node().numeric_value();
+            assert_eq!(shown, Some(*v), "{label}");
+        }
+    }
+    for source in [preset, brass, pzt, air, "default (the paper's)"] {
+        assert!(has_label(&h, source), "source {source}");
+    }
+    let cited = rows.iter().any(|r| {
+        matches!(&r.source, Source::Library { name, citation } if name == "brass" && citation.contains("Lockerby"))
+    });
+    assert!(cited, "brass cites the paper");
+}
+
+#[test]
+fn a_stainless_diaphragm_runs_like_a_file_that_sets_it() {
+    let (p, studies) = support::project(true);
+    let mut h = first_study_open(&p);
+    choose(&mut h, "diaphragm material", "stainless_steel_304");
+    assert_eq!(
+        device_row(&h, "diaphragm material"),
+        (
+            RowValue::Name("stainless_steel_304".into()),
+            "edited".into()
+        )
+    );
+    assert_eq!(
+        device_row(&h, "Young's modulus E_d"),
+        (
+            RowValue::Number(193.0),
+            "library: stainless_steel_304".into()
+        )
+    );
+    let shown = run_in_window(&mut h);
+    let path = p.experiments().join("fig2_resonance.toml");
+    let text = support::fig2_text(20, 7);
+    let steel = text.replace(
+        "preset = \"crook\"",
+        "preset = \"crook\"\ndiaphragm_material = \"stainless_steel_304\"",
+    );
+    assert_ne!(steel, text);
+    assert_same_numbers(&shown, &run_file(&steel, &path));
+    let brass = &studies[0].1.quantities[0];
+    assert!(
+        (shown[0].value - brass.value).abs() > 0.05 * brass.value,
+        "steel moves the resonance: {} vs {}",
+        shown[0].value,
+        brass.value
+    );
+}
+
+/// A short `simulate` study of the Crook device (a coarse grid, three periods).
+const SHORT_SIMULATE: &str = r#"
+id = "short_simulate"
+title = "Short simulate"
+kind = "simulate"
+
+[device]
+preset = "crook"
+
+[drive]
+waveform = "sine"
+field_v_per_um = 0.2
+frequency = "eigenfrequency"
+
+[grid]
+diaphragm_nodes = 10
+orifice_nodes = 10
+steps_per_period = 100
+
+[simulate]
+cycles = 3
+"#;
+
+#[test]
+fn helium_runs_like_a_file_that_sets_it() {
+    let p = Project {
+        dir: tempfile::tempdir().expect("tmp"),
+    };
+    std::fs::create_dir_all(p.experiments()).expect("mkdir");
+    let path = p.experiments().join("short_simulate.toml");
+    std::fs::write(&path, SHORT_SIMULATE).expect("write");
+    let mut h = harness(viewer(&p));
+    h.run();
+    choose(&mut h, "gas", "helium");
+    let (rho, source) = device_row(&h, "density ρ_a");
+    assert_eq!(source, "library: helium");
+    assert!(matches!(rho, RowValue::Number(v) if (v - 0.1625).abs() < 1e-3));
+    let shown = run_in_window(&mut h);
+    let helium =
+        SHORT_SIMULATE.replace("preset = \"crook\"", "preset = \"crook\"\ngas = \"helium\"");
+    assert_same_numbers(&shown, &run_file(&helium, &path));
+    let air = run_file(SHORT_SIMULATE, &path);
+    assert!(
+        shown.iter().zip(&air).any(|(a, b)| a.value != b.value),
+        "helium changes the jet"
+    );
+}
+
+#[test]
+fn invalid_device_values_give_the_loaders_message_and_cannot_run() {
+    let (p, _) = support::project(true);
+    let mut h = first_study_open(&p);
+    h.get_by_label("Poisson ratio ν_d").set_value_accesskit(0.6);
+    h.run();
+    assert!(has_label_containing(&h, "These parameters cannot run"));
+    assert!(has_label_containing(
+        &h,
+        "`device.diaphragm_poisson_ratio`: is 0.6; must be in (-1, 0.5)"
+    ));
+    assert_eq!(device_row(&h, "Poisson ratio ν_d").1, "edited");
+    h.get_by_label("Run").click();
+    h.run();
+    assert!(!h.state().running(), "an invalid device is not run");
+    h.get_by_label("Reset").click();
+    h.run();
+    assert!(!has_label_containing(&h, "These parameters cannot run"));
+    choose(&mut h, "cavity process", "polytropic");
+    assert!(!has_label_containing(&h, "These parameters cannot run"));
+    h.get_by_label("polytropic index n")
+        .set_value_accesskit(1.5);
+    h.run();
+    assert!(has_label_containing(
+        &h,
+        "`device.polytropic_index`: is 1.5; must be n in [1, γ] = [1, 1.4]"
+    ));
+    h.get_by_label("Run").click();
+    h.run();
+    assert!(!h.state().running(), "n above γ is not run");
 }

@@ -1,8 +1,6 @@
-//! The rows of the parameter panel: units and names read off the field names, the
-//! device fields with their effective values, number and list rows, and the generic
-//! row of any value of a study's own table.
+//! The rows of the parameter panel: units and names read off the field names, number
+//! and list rows, and the generic row of any value of a study's own table.
 
-use crate::model::device::Device;
 use egui::{DragValue, Ui};
 use std::collections::HashMap;
 use toml::Value;
@@ -50,71 +48,6 @@ pub fn humanize(key: &str) -> String {
     .unwrap_or(key);
     stem.replace('_', " ")
 }
-
-/// A device field: key in `[device]`, label, unit, and its effective value.
-pub(super) struct DeviceField {
-    pub(super) key: &'static str,
-    pub(super) label: &'static str,
-    pub(super) unit: &'static str,
-    pub(super) value: fn(&Device) -> f64,
-}
-
-pub(super) const DEVICE_FIELDS: [DeviceField; 9] = [
-    DeviceField {
-        key: "orifice_radius_mm",
-        label: "orifice radius R_o",
-        unit: "mm",
-        value: |d| d.orifice.radius * 1e3,
-    },
-    DeviceField {
-        key: "orifice_length_mm",
-        label: "orifice length l",
-        unit: "mm",
-        value: |d| d.orifice.length * 1e3,
-    },
-    DeviceField {
-        key: "cavity_height_mm",
-        label: "cavity height H",
-        unit: "mm",
-        value: |d| d.cavity_height * 1e3,
-    },
-    DeviceField {
-        key: "diaphragm_radius_mm",
-        label: "diaphragm radius R_d",
-        unit: "mm",
-        value: |d| d.diaphragm.radius * 1e3,
-    },
-    DeviceField {
-        key: "diaphragm_thickness_um",
-        label: "diaphragm thickness t_d",
-        unit: "µm",
-        value: |d| d.diaphragm.thickness * 1e6,
-    },
-    DeviceField {
-        key: "piezo_radius_mm",
-        label: "PZT radius R_p",
-        unit: "mm",
-        value: |d| d.piezo.radius * 1e3,
-    },
-    DeviceField {
-        key: "piezo_thickness_um",
-        label: "PZT thickness t_p",
-        unit: "µm",
-        value: |d| d.piezo.thickness * 1e6,
-    },
-    DeviceField {
-        key: "structural_damping",
-        label: "structural damping d",
-        unit: "N·s/m³",
-        value: |d| d.diaphragm.damping,
-    },
-    DeviceField {
-        key: "d31_pm_per_v",
-        label: "PZT |d31|",
-        unit: "pm/V",
-        value: |d| d.piezo.d31 * 1e12,
-    },
-];
 
 /// Speed of a drag for a value of this size.
 fn speed(v: f64) -> f64 {

@@ -8,14 +8,15 @@
 //! Every edit re-checks the whole file with the same loader `reproduce` uses, so the
 //! viewer can only run what `reproduce` would accept, and says what is wrong otherwise.
 
+mod device;
+pub mod device_rows;
 mod fields;
 mod sections;
 
 pub use fields::{humanize, unit_of};
 
-use crate::experiment::load::build_device;
 use crate::experiment::{self, Experiment};
-use crate::model::device::Device;
+use device_rows::{DeviceRow, device_rows};
 use egui::Ui;
 use fields::value_ui;
 use std::collections::HashMap;
@@ -28,8 +29,8 @@ pub struct ParamEditor {
     original: Table,
     table: Table,
     checked: Result<Experiment, String>,
-    /// The device of the last valid parameters (effective values of absent fields).
-    device: Option<Device>,
+    /// The device panel's rows of the last valid parameters (what absent fields are).
+    rows: Vec<DeviceRow>,
     /// Text being typed into list fields, by field path.
     buffers: HashMap<String, String>,
 }
@@ -43,7 +44,7 @@ impl ParamEditor {
             original: table.clone(),
             table,
             checked: Err(String::new()),
-            device: None,
+            rows: Vec::new(),
             buffers: HashMap::new(),
         };
         editor.revalidate();
@@ -75,10 +76,12 @@ impl ParamEditor {
     fn revalidate(&mut self) {
         let text = self.text();
         self.checked = experiment::parse(&text, &self.path).map_err(|e| e.to_string());
-        if let Ok(e) = &self.checked
-            && let Ok(d) = build_device(&e.file.device, e.file.grid.diaphragm_nodes)
-        {
-            self.device = Some(d);
+        if let Ok(e) = &self.checked {
+            let empty = Table::new();
+            let table = device::table_of(&self.table, "device").unwrap_or(&empty);
+            let original = device::table_of(&self.original, "device").unwrap_or(&empty);
+            // The loader built this device already, so the rows build too.
+            self.rows = device_rows(e, table, original).unwrap_or_default();
         }
     }
 
@@ -116,7 +119,10 @@ impl ParamEditor {
                         .weak(),
                     );
                 }
-                params_grid(ui, "device_params", |ui| changed |= self.device_ui(ui));
+                egui::Grid::new("device_params")
+                    .num_columns(3)
+                    .striped(true)
+                    .show(ui, |ui| changed |= self.device_ui(ui));
             });
         section(ui, "Drive", "drive_params", |ui| {
             changed |= self.drive_ui(ui)
@@ -126,7 +132,6 @@ impl ParamEditor {
         if changed {
             self.revalidate();
         }
-        self.status_ui(ui);
         changed
     }
 
@@ -154,8 +159,8 @@ impl ParamEditor {
         changed
     }
 
-    /// Whether the edited parameters run, and why not.
-    fn status_ui(&self, ui: &mut Ui) {
+    /// Whether the edited parameters run, and why not (shown beside Run).
+    pub fn status_ui(&self, ui: &mut Ui) {
         match &self.checked {
             Ok(_) if self.edited() => {
                 ui.label("Edited: Run uses these values (the file is unchanged).");

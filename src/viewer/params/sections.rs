@@ -1,82 +1,12 @@
-//! The purpose-made rows of the device, drive and grid tables.
+//! The purpose-made rows of the drive and grid tables (the device's: [`super::device`]).
 
 use super::ParamEditor;
-use super::fields::{DEVICE_FIELDS, as_f64, integer_row, number_row};
+use super::fields::{as_f64, integer_row, number_row};
 use crate::model::device::DRIVE_FIELD;
 use egui::Ui;
 use toml::{Table, Value};
 
 impl ParamEditor {
-    pub(super) fn device_ui(&mut self, ui: &mut Ui) -> bool {
-        let mut changed = false;
-        let effective = self.device.clone();
-        let dev = self.section("device");
-        let mut preset = dev
-            .get("preset")
-            .and_then(Value::as_str)
-            .unwrap_or("crook")
-            .to_string();
-        let before = preset.clone();
-        let l = ui.label("preset");
-        egui::ComboBox::from_id_salt("preset")
-            .selected_text(&preset)
-            .show_ui(ui, |ui| {
-                ui.selectable_value(&mut preset, "crook".to_string(), "crook (Crook et al.)");
-                ui.selectable_value(
-                    &mut preset,
-                    "pressure_jump".to_string(),
-                    "pressure_jump (scaled by g)",
-                );
-            })
-            .response
-            .labelled_by(l.id);
-        ui.end_row();
-        if preset != before {
-            dev.insert("preset".into(), Value::String(preset.clone()));
-            if preset == "pressure_jump" {
-                dev.entry("g_um").or_insert(Value::Float(1.0));
-            } else {
-                dev.remove("g_um");
-                dev.remove("damping_factor");
-            }
-            changed = true;
-        }
-        if preset == "pressure_jump" {
-            for (key, label, unit, default) in [
-                ("g_um", "scale g", Some("µm"), 1.0),
-                (
-                    "damping_factor",
-                    "damping / critical damping of mode 1",
-                    None,
-                    1.0,
-                ),
-            ] {
-                let mut v = dev.get(key).and_then(as_f64).unwrap_or(default);
-                if number_row(ui, label, unit, &mut v) {
-                    dev.insert(key.into(), Value::Float(v));
-                    changed = true;
-                }
-            }
-        }
-        for f in &DEVICE_FIELDS {
-            let current = dev
-                .get(f.key)
-                .and_then(as_f64)
-                .or_else(|| effective.as_ref().map(f.value));
-            let Some(mut v) = current else { continue };
-            let label = if dev.contains_key(f.key) {
-                f.label.to_string()
-            } else {
-                format!("{} (preset)", f.label)
-            };
-            if number_row(ui, &label, Some(f.unit), &mut v) {
-                dev.insert(f.key.into(), Value::Float(v));
-                changed = true;
-            }
-        }
-        changed
-    }
-
     pub(super) fn drive_ui(&mut self, ui: &mut Ui) -> bool {
         let mut changed = false;
         let dr = self.section("drive");
