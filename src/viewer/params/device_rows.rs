@@ -317,34 +317,7 @@ pub fn device_rows(
     let effective = spec.effective();
     let named = |v: &Option<String>| v.clone().unwrap_or_else(|| "(explicit values)".into());
     let mut rows: Vec<DeviceRow> = NUMBERS[..8].iter().map(number).collect();
-    let optional = [
-        (
-            effective.per_g.is_some(),
-            "g_um",
-            "scale g",
-            "µm",
-            effective.g_um,
-        ),
-        (
-            true,
-            "damping_factor",
-            "damping / mode-1 critical",
-            "",
-            effective.damping_factor,
-        ),
-    ];
-    for (shown, key, label, unit, value) in optional {
-        if let (true, Some(v)) = (shown, value) {
-            rows.push(DeviceRow {
-                group: Sizes,
-                key: Some(key),
-                label,
-                unit,
-                value: RowValue::Number(v),
-                source: origin.of(key, Sizes),
-            });
-        }
-    }
+    rows.extend(scale_and_damping_factor(&effective, &origin));
     rows.push(name(
         Diaphragm,
         "diaphragm_material",
@@ -379,6 +352,40 @@ pub fn device_rows(
     rows.extend(GAS_TAIL.iter().map(number));
     rows.extend(process_rows(&model.process, &origin));
     Ok(rows)
+}
+
+/// The scale g of a g-scaled device, and the damping factor when the damping is a
+/// multiple of mode 1's critical damping.
+fn scale_and_damping_factor(effective: &DeviceSpec, origin: &Origin<'_>) -> Vec<DeviceRow> {
+    let optional = [
+        (
+            effective.per_g.is_some(),
+            "g_um",
+            "scale g",
+            "µm",
+            effective.g_um,
+        ),
+        (
+            true,
+            "damping_factor",
+            "damping / mode-1 critical",
+            "",
+            effective.damping_factor,
+        ),
+    ];
+    optional
+        .into_iter()
+        .filter_map(|(shown, key, label, unit, value)| {
+            Some(DeviceRow {
+                group: Sizes,
+                key: Some(key),
+                label,
+                unit,
+                value: RowValue::Number(value.filter(|_| shown)?),
+                source: origin.of(key, Sizes),
+            })
+        })
+        .collect()
 }
 
 /// The process and its index n (the key only for a polytropic process).
@@ -475,17 +482,10 @@ impl<'a> Origin<'a> {
     /// critical damping.
     fn scaled_or_damped(&self, key: &str) -> Option<Source> {
         let e = &self.effective;
-        let in_table = |k: &str| self.table.contains_key(k);
         if key == "structural_damping" {
+            // The damping_factor row beside it says where the factor comes from.
             let factor = e.get("damping_factor").and_then(Value::as_float)?;
-            let from = if in_table("damping_factor") {
-                "experiment"
-            } else {
-                &self.base
-            };
-            return Some(Source::Derived(format!(
-                "{factor} × mode-1 critical ({from})"
-            )));
+            return Some(Source::Derived(format!("{factor} × mode-1 critical")));
         }
         let stem = key.trim_end_matches("_mm").trim_end_matches("_um");
         let multiple = e.get("per_g")?.get(stem)?.as_float()?;

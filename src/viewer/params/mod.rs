@@ -2,9 +2,11 @@
 //!
 //! The editor works on the file's TOML table, not on the Rust structs, so it serves
 //! every study kind, including kinds added after it was written: the device, drive and
-//! grid tables get purpose-made rows (with the preset's effective values shown where
-//! the file leaves them out), and the kind's own table (`[resonance]`, `[crossing]`, …)
+//! grid tables get purpose-made rows, and the kind's own table (`[resonance]`, `[crossing]`, …)
 //! is shown field by field with the unit read from the field name (`duration_us` → µs).
+//! The device table is shown whole, as the model sees it — materials, gas, process
+//! and sizes, each with its unit and where it came from ([`device_rows`]) — and is
+//! edited by choosing library names and overriding numbers ([`device`]).
 //! Every edit re-checks the whole file with the same loader `reproduce` uses, so the
 //! viewer can only run what `reproduce` would accept, and says what is wrong otherwise.
 
