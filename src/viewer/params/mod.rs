@@ -5,8 +5,8 @@
 //! grid tables get purpose-made rows, and the kind's own table (`[resonance]`, `[crossing]`, …)
 //! is shown field by field with the unit read from the field name (`duration_us` → µs).
 //! The device table is shown whole, as the model sees it — materials, gas, process
-//! and sizes, each with its unit and where it came from ([`device_rows`]) — and is
-//! edited by choosing library names and overriding numbers ([`device`]).
+//! and sizes, each with its unit and where it came from (`device_rows`) — and is
+//! edited by choosing library names and overriding numbers (`device`).
 //! Every edit re-checks the whole file with the same loader `reproduce` uses, so the
 //! viewer can only run what `reproduce` would accept, and says what is wrong otherwise.
 
