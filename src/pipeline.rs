@@ -13,6 +13,7 @@ use crate::output::{
     write_tree_atomic,
 };
 use crate::plot::{render_png, render_svg};
+use rayon::prelude::*;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -53,18 +54,22 @@ pub fn write_study(
     ensure_dir(out_dir)?;
     let sections = out_dir.join(SECTIONS_DIR);
     ensure_dir(&sections)?;
-    let mut written = vec![];
-    for fig in &output.figures {
-        for (ext, kind) in [("png", 0), ("svg", 1), ("csv", 2)] {
+    // Every figure's three files in parallel (the PNGs' rendering and encoding is most
+    // of a study's writing time), in the figures' order.
+    let mut written = output
+        .figures
+        .par_iter()
+        .flat_map_iter(|fig| [("png", 0), ("svg", 1), ("csv", 2)].map(|kind| (fig, kind)))
+        .map(|(fig, (ext, kind))| {
             let path = out_dir.join(format!("{}.{ext}", fig.id));
             match kind {
                 0 => render_png(fig, &path)?,
                 1 => render_svg(fig, &path)?,
                 _ => write_figure_csv(fig, &path)?,
             }
-            written.push(path);
-        }
-    }
+            Ok(path)
+        })
+        .collect::<Result<Vec<PathBuf>, OutputError>>()?;
     for export in &output.exports {
         let dir = out_dir.join(&export.dir);
         write_tree_atomic(&dir, &export.files)?;

@@ -135,13 +135,19 @@ fn run() -> Result<ExitCode> {
     #[cfg(feature = "rerun")]
     let (mut recorder, mut rerun_failure) = recording::open(&args);
 
-    let outcomes = run_studies(&experiments);
+    let outcomes = run_studies(&experiments, &args.out);
     // The recording's representative runs, in parallel too (they are independent).
     #[cfg(feature = "rerun")]
     let traces = recording::traces(recorder.is_some(), &experiments, &outcomes);
 
     let mut written = Written::new();
-    for (i, outcome, elapsed) in outcomes {
+    for Finished {
+        index: i,
+        outcome,
+        elapsed,
+        write_error,
+    } in outcomes
+    {
         let exp = &experiments[i];
         #[cfg(feature = "rerun")]
         if let Some(rec) = recorder.as_mut()
@@ -149,7 +155,7 @@ fn run() -> Result<ExitCode> {
         {
             rerun_failure.get_or_insert(format!("recording {}: {e}", exp.file.id));
         }
-        written.add(&args.out, exp, outcome, elapsed);
+        written.add(exp, outcome, elapsed, write_error);
     }
     let merged =
         pipeline::merge_results(&args.out, written.results).context("writing results.json")?;
@@ -263,17 +269,31 @@ fn load_experiments(args: &Args) -> Result<(Vec<Experiment>, usize)> {
     Ok((experiments, load_failures))
 }
 
-/// Runs every study in parallel, one progress bar each: (index, outcome, seconds).
-fn run_studies(experiments: &[Experiment]) -> Vec<(usize, Outcome, f64)> {
+/// A study that ran: its index in the experiments, how it ended, its computing time in
+/// seconds and, when it finished, why its files could not be written (if they could not).
+struct Finished {
+    index: usize,
+    outcome: Outcome,
+    elapsed: f64,
+    write_error: Option<String>,
+}
+
+/// Runs every study in parallel, one progress bar each, and writes each finished study's
+/// files (figures, exports, report section) on the worker that computed it: rendering
+/// and PNG encoding are a third of the run's CPU time, so they run on both cores beside
+/// the studies still computing. The longest studies (by their work estimate) start
+/// first, so that no long study is left to run alone at the end.
+fn run_studies(experiments: &[Experiment], out_dir: &Path) -> Vec<Finished> {
     let bars = MultiProgress::new();
     let style =
         ProgressStyle::with_template("{prefix:>16} [{bar:30}] {pos:>4}/{len:4} {elapsed:>4} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> ");
-    experiments
-        .par_iter()
-        .enumerate()
-        .map(|(i, exp)| {
+    let mut finished: Vec<Finished> = longest_first(experiments)
+        .into_par_iter()
+        .with_max_len(1)
+        .map(|i| {
+            let exp = &experiments[i];
             let bar = bars.add(
                 ProgressBar::new(1)
                     .with_style(style.clone())
@@ -290,14 +310,39 @@ fn run_studies(experiments: &[Experiment]) -> Vec<(usize, Outcome, f64)> {
                 }
             };
             let elapsed = t.elapsed().as_secs_f64();
-            bar.finish_with_message(match outcome {
-                Outcome::Done(_) => "done",
-                Outcome::Failed(_) => "FAILED",
-                Outcome::Interrupted => "interrupted",
+            let write_error = match &outcome {
+                Outcome::Done(out) => pipeline::write_study(out_dir, exp, out, elapsed)
+                    .err()
+                    .map(|e| e.to_string()),
+                _ => None,
+            };
+            bar.finish_with_message(match (&outcome, &write_error) {
+                (Outcome::Done(_), None) => "done",
+                (Outcome::Done(_), Some(_)) | (Outcome::Failed(_), _) => "FAILED",
+                (Outcome::Interrupted, _) => "interrupted",
             });
-            (i, outcome, elapsed)
+            Finished {
+                index: i,
+                outcome,
+                elapsed,
+                write_error,
+            }
         })
-        .collect()
+        .collect();
+    finished.sort_by_key(|f| f.index);
+    finished
+}
+
+/// The experiments' indices, the largest projected computing time first (a study
+/// without an estimate counts as the longest, so that it is not left to the end).
+fn longest_first(experiments: &[Experiment]) -> Vec<usize> {
+    let seconds: Vec<f64> = experiments
+        .iter()
+        .map(|e| experiment::estimate_work(e).map_or(f64::INFINITY, |(w, _)| w.seconds))
+        .collect();
+    let mut order: Vec<usize> = (0..experiments.len()).collect();
+    order.sort_by(|&a, &b| seconds[b].total_cmp(&seconds[a]));
+    order
 }
 
 /// What the run wrote: the results of this run, who failed or was interrupted, and
@@ -319,8 +364,15 @@ impl Written {
         }
     }
 
-    /// Writes a finished study's files and notes every outcome in results.json.
-    fn add(&mut self, out_dir: &Path, exp: &Experiment, outcome: Outcome, elapsed: f64) {
+    /// Notes every outcome in results.json (a finished study's files are written by then;
+    /// `write_error` says why they could not be).
+    fn add(
+        &mut self,
+        exp: &Experiment,
+        outcome: Outcome,
+        elapsed: f64,
+        write_error: Option<String>,
+    ) {
         let f = &exp.file;
         self.timings
             .push_str(&format!("| {} | {elapsed:.2} |\n", f.id));
@@ -329,14 +381,11 @@ impl Written {
                 for w in &out.warnings {
                     eprintln!("warning: {}: {w}", f.id);
                 }
-                if let Err(e) = pipeline::write_study(out_dir, exp, &out, elapsed) {
-                    self.failures.push((f.id.clone(), e.to_string()));
-                    self.results.studies.push(StudyRecord::failed(
-                        &f.id,
-                        &f.title,
-                        elapsed,
-                        e.to_string(),
-                    ));
+                if let Some(e) = write_error {
+                    self.failures.push((f.id.clone(), e.clone()));
+                    self.results
+                        .studies
+                        .push(StudyRecord::failed(&f.id, &f.title, elapsed, e));
                     return;
                 }
                 self.results.quantities.extend(out.quantities);
@@ -458,7 +507,7 @@ mod recording {
     pub fn traces(
         wanted: bool,
         experiments: &[Experiment],
-        outcomes: &[(usize, Outcome, f64)],
+        outcomes: &[super::Finished],
     ) -> HashMap<usize, Result<Trace, String>> {
         if !wanted {
             return HashMap::new();
@@ -467,11 +516,11 @@ mod recording {
         let stop = || super::INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed);
         outcomes
             .par_iter()
-            .filter(|(_, o, _)| matches!(o, Outcome::Done(_)))
-            .map(|(i, _, _)| {
+            .filter(|f| matches!(f.outcome, Outcome::Done(_)))
+            .map(|f| {
                 (
-                    *i,
-                    trace::record_cancellable(&experiments[*i], &settings, &stop)
+                    f.index,
+                    trace::record_cancellable(&experiments[f.index], &settings, &stop)
                         .map_err(|e| e.to_string()),
                 )
             })

@@ -32,6 +32,22 @@ const MAX_EXCURSION: f64 = 1.5;
 /// Most runs of the false-position stage.
 const MAX_REFINEMENTS: usize = 40;
 
+/// Most runs of the bracketing stage: one per step FIRST_STEP·2^k, the last one clipped
+/// to MAX_EXCURSION (8 with the constants above).
+const MAX_BRACKETING_RUNS: usize = {
+    let mut runs = 1;
+    let mut step = FIRST_STEP;
+    while step < MAX_EXCURSION {
+        step = (2.0 * step).min(MAX_EXCURSION);
+        runs += 1;
+    }
+    runs
+};
+
+/// Most coupled runs of one [`threshold`] search: the guess, the bracketing and the
+/// false-position stage (49 with the constants above).
+pub const MAX_RUNS: usize = 1 + MAX_BRACKETING_RUNS + MAX_REFINEMENTS;
+
 /// A simulated Helmholtz threshold.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Threshold {

@@ -108,7 +108,8 @@ fn verification(
 
 /// Runs of the sequential GP at most (`design::sequential`): per iteration the centre
 /// and a ±h stencil of every free size, and, near an active damping bound, a simulated
-/// threshold search at each of them (≤ 1 + 8 bracketing + 40 refining runs); then the
+/// threshold search at each of them (at most `inflow::MAX_RUNS`: the guess, 8 bracketing
+/// and 40 refining runs); then the
 /// local search's 3ⁿ − 1 neighbours. Each is counted at the optimum's full run, an upper
 /// bound (stencil runs stop once the puff is measured).
 fn confirmation(
@@ -118,7 +119,7 @@ fn confirmation(
     step_s: f64,
     free: usize,
 ) {
-    const THRESHOLD_RUNS: f64 = 49.0;
+    const THRESHOLD_RUNS: f64 = crate::design::sequential::inflow::MAX_RUNS as f64;
     let points = (2 * free + 1) as f64;
     let iterations = spec.max_iterations as f64;
     e.driver("design.confirmation.max_iterations");
