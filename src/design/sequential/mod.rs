@@ -48,15 +48,15 @@ mod trust;
 pub use fit::FittedCorrections;
 pub use inflow::Threshold;
 
+use crate::design::DesignError;
 use crate::design::problem::{
     ConstraintKind, DESIGN_VARIABLES, DesignProblem, DesignSolution, DesignVector, Performance,
 };
 use crate::design::verify::{
     Extent, PuffRun, RunOptions, SimulationSettings, TimeGrid, run_design,
 };
-use crate::design::DesignError;
-use trust::{next_radius, trust_region_step};
 use std::sync::atomic::{AtomicUsize, Ordering};
+use trust::{next_radius, trust_region_step};
 
 /// Largest trust radius, in ln x (a factor e^0.5 = 1.65 per step).
 pub const MAX_TRUST_RADIUS: f64 = 0.5;
@@ -450,4 +450,3 @@ fn relative_change(a: &SimulatedDesign, b: &SimulatedDesign) -> (f64, f64) {
         (b.run.peak_velocity / a.run.peak_velocity).ln().abs(),
     )
 }
-
