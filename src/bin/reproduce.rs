@@ -281,17 +281,19 @@ struct Finished {
 /// Runs every study in parallel, one progress bar each, and writes each finished study's
 /// files (figures, exports, report section) on the worker that computed it: rendering
 /// and PNG encoding are a third of the run's CPU time, so they run on both cores beside
-/// the studies still computing. The longest studies (by their work estimate) start
-/// first, so that no long study is left to run alone at the end.
+/// the studies still computing. The longest studies start first ([`longest_first`]), so
+/// that no long study is left to run alone at the end.
 fn run_studies(experiments: &[Experiment], out_dir: &Path) -> Vec<Finished> {
     let bars = MultiProgress::new();
     let style =
         ProgressStyle::with_template("{prefix:>16} [{bar:30}] {pos:>4}/{len:4} {elapsed:>4} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> ");
-    let mut finished: Vec<Finished> = longest_first(experiments)
-        .into_par_iter()
-        .with_max_len(1)
+    // `par_bridge` hands the studies out in this order as workers become free (an indexed
+    // parallel iterator would start the second worker in the middle of the list).
+    let mut finished: Vec<Finished> = longest_first(experiments, out_dir)
+        .into_iter()
+        .par_bridge()
         .map(|i| {
             let exp = &experiments[i];
             let bar = bars.add(
@@ -333,12 +335,24 @@ fn run_studies(experiments: &[Experiment], out_dir: &Path) -> Vec<Finished> {
     finished
 }
 
-/// The experiments' indices, the largest projected computing time first (a study
-/// without an estimate counts as the longest, so that it is not left to the end).
-fn longest_first(experiments: &[Experiment]) -> Vec<usize> {
+/// The experiments' indices, the longest first: by the study's run time in the previous
+/// `results.json` of `out_dir` when it has one (the work estimates are upper bounds, off by
+/// up to 100× and in both directions between studies), else by the estimate's projected
+/// time (a study with neither counts as the longest, so that it is not left to the end).
+fn longest_first(experiments: &[Experiment], out_dir: &Path) -> Vec<usize> {
+    let previous = ResultsFile::load_or_default(&out_dir.join(pipeline::RESULTS_FILE))
+        .map(|r| r.studies)
+        .unwrap_or_default();
     let seconds: Vec<f64> = experiments
         .iter()
-        .map(|e| experiment::estimate_work(e).map_or(f64::INFINITY, |(w, _)| w.seconds))
+        .map(|e| {
+            previous
+                .iter()
+                .find(|s| s.id == e.file.id && s.elapsed_s.is_finite())
+                .map(|s| s.elapsed_s)
+                .or_else(|| experiment::estimate_work(e).ok().map(|(w, _)| w.seconds))
+                .unwrap_or(f64::INFINITY)
+        })
         .collect();
     let mut order: Vec<usize> = (0..experiments.len()).collect();
     order.sort_by(|&a, &b| seconds[b].total_cmp(&seconds[a]));
