@@ -122,7 +122,26 @@ pub fn coupling_capacitance(plate: &Plate) -> Result<f64> {
     Ok(dot(plate.piezo_load(), &w))
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+/// ½ρ_aŪ³A and ½ρ_a⟨u₂³⟩A of `actuator`'s jet at sample `s`, W (zero without an
+/// orifice): the outlet profile is ρ₁u₁/ρ₂ plus Eq. 10's uniform density-rate term,
+/// which the two means give. `cubes` is scratch space (reused, so no allocation).
+pub fn jet_kinetic_fluxes(s: &Sample, actuator: &Actuator, cubes: &mut Vec<f64>) -> (f64, f64) {
+    let d = actuator.device();
+    let ambient_density = d.air.ambient_density;
+    // The grouping of the design's power budget (its numbers are unchanged to the bit).
+    let k = 0.5 * ambient_density * (PI * d.orifice.radius.powi(2));
+    let mean = k * s.jet_velocity.powi(3);
+    let Some(orifice) = actuator.orifice() else {
+        return (0.0, 0.0);
+    };
+    let a = s.cavity_density / ambient_density;
+    let b = s.jet_velocity - a * s.inlet_velocity;
+    cubes.clear();
+    cubes.extend(orifice.profile().iter().map(|u| (a * u + b).powi(3)));
+    (mean, k * cross_section_mean(orifice.radii(), cubes))
+}
+
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(a, b)| a * b).sum()
 }
 
@@ -150,10 +169,10 @@ pub struct EnergyMeter {
     /// C_p (F) and Θ (N/V) of the plate's free nodes.
     dielectric: f64,
     coupling: Vec<f64>,
-    ambient_density: f64,
-    orifice_area: f64,
     /// The previous sample's V, Q, Θᵀw, P_c − P_a, ΔV and kinetic-energy fluxes.
     previous: [f64; 7],
+    /// The plate's deflection, read into this buffer every step (no allocation).
+    deflection: Vec<f64>,
     cubes: Vec<f64>,
     peak: f64,
     tally: EnergyTally,
@@ -173,10 +192,9 @@ impl EnergyMeter {
         Ok(EnergyMeter {
             dielectric,
             coupling: plate.piezo_load().to_vec(),
-            ambient_density: device.air.ambient_density,
-            orifice_area: PI * device.orifice.radius.powi(2),
             // At rest: no charge, no deflection, no flow; the source already at V.
             previous: [initial_voltage, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            deflection: vec![0.0; plate.n_free()],
             cubes: vec![],
             peak: f64::NEG_INFINITY,
             tally: EnergyTally::default(),
@@ -185,7 +203,8 @@ impl EnergyMeter {
 
     /// Takes the sample after a step.
     pub fn observe(&mut self, s: &Sample, actuator: &Actuator) {
-        let bending = dot(&self.coupling, &actuator.plate().deflection());
+        actuator.plate().deflection_into(&mut self.deflection);
+        let bending = dot(&self.coupling, &self.deflection);
         let charge = self.dielectric * s.voltage + bending;
         let over = s.cavity_pressure - actuator.device().air.ambient_pressure;
         let (mean_flux, profile_flux) = self.kinetic_fluxes(s, actuator);
@@ -216,17 +235,7 @@ impl EnergyMeter {
     /// ½ρ_aŪ³A and ½ρ_a⟨u₂³⟩A: the outlet profile is ρ₁u₁/ρ₂ plus Eq. 10's uniform
     /// density-rate term, which the two means give.
     fn kinetic_fluxes(&mut self, s: &Sample, actuator: &Actuator) -> (f64, f64) {
-        let k = 0.5 * self.ambient_density * self.orifice_area;
-        let mean = k * s.jet_velocity.powi(3);
-        let Some(orifice) = actuator.orifice() else {
-            return (0.0, 0.0);
-        };
-        let a = s.cavity_density / self.ambient_density;
-        let b = s.jet_velocity - a * s.inlet_velocity;
-        self.cubes.clear();
-        self.cubes
-            .extend(orifice.profile().iter().map(|u| (a * u + b).powi(3)));
-        (mean, k * cross_section_mean(orifice.radii(), &self.cubes))
+        jet_kinetic_fluxes(s, actuator, &mut self.cubes)
     }
 
     /// The energies so far.

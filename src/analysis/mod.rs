@@ -5,6 +5,7 @@
 pub mod cycle;
 pub mod device_metrics;
 pub mod energy;
+pub mod energy_budget;
 pub mod frequency_response;
 pub mod linear_response;
 pub mod periodic;

@@ -66,6 +66,12 @@ impl PentaLayout {
     /// The natural-order vector of values in pair layout and middle rows.
     pub fn natural(&self, pairs: &[Lanes], middle: Lanes) -> Vec<f64> {
         let mut x = vec![0.0; self.rows];
+        self.natural_into(pairs, middle, &mut x);
+        x
+    }
+
+    /// [`Self::natural`] into `x` (length `rows`), without allocating.
+    pub fn natural_into(&self, pairs: &[Lanes], middle: Lanes, x: &mut [f64]) {
         for (p, v) in pairs.iter().enumerate() {
             let (top, bottom) = self.rows_of(p);
             if let Some(j) = top {
@@ -74,7 +80,6 @@ impl PentaLayout {
             x[bottom] = v.bottom();
         }
         [x[self.middle], x[self.middle + 1]] = middle.to_array();
-        x
     }
 
     /// The values of a natural-order vector in pair layout (zero for a padding row).

@@ -13,6 +13,7 @@ mod confirmation;
 mod coupled;
 mod coupling_oracle;
 mod design;
+mod energy;
 mod flight_device;
 mod interrupt;
 mod library;

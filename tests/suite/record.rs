@@ -240,3 +240,39 @@ fn bar_series_are_recorded_as_static_bar_charts() {
     assert_eq!(charts.len(), bar_series, "{charts:#?}");
     assert!(counts.series >= bar_series);
 }
+
+/// A `simulate` study is recorded with its time series, its outlet profiles at eight
+/// phases and its energy budget (bars of the last period, the terms period by period).
+#[test]
+fn a_simulate_study_records_its_series_profiles_and_energy_budget() {
+    let path = support::experiment_path("simulate_crook.toml");
+    let text = std::fs::read_to_string(&path).expect("file");
+    let short = text.replace("until_periodic = true", "cycles = 4");
+    assert_ne!(short, text, "the file runs until periodic");
+    let exp = experiment::parse(&short, &path).expect("parses");
+    let out = experiment::run(&exp, &NoProgress).expect("runs");
+    let (mut rec, storage) = Recorder::memory().expect("memory sink");
+    rec.record_study(&exp, &out, None).expect("record");
+    rec.finish().expect("finish");
+    let logged = read_back(storage.take());
+    let under = |prefix: &str| -> Vec<(&String, &Logged)> {
+        logged.iter().filter(|(k, _)| k.starts_with(prefix)).collect()
+    };
+    let series = under("simulate_crook/simulate_crook/jet_velocity/");
+    assert_eq!(series.len(), 2, "Ū and Ū₁: {:#?}", logged.keys());
+    for (k, l) in &series {
+        assert_eq!(l.rows, 801, "{k}: the initial state and 4 × 200 steps");
+        assert_eq!(l.timelines, vec!["time".to_string()]);
+    }
+    let profiles = under("simulate_crook/simulate_crook_profile/");
+    assert_eq!(profiles.len(), 8, "eight phases: {profiles:#?}");
+    assert!(profiles.iter().all(|(_, l)| l.rows == 20), "{profiles:#?}");
+    let bars = under("simulate_crook/simulate_crook_energy/energy_budget_last_period/");
+    assert_eq!(bars.len(), 1, "{bars:#?}");
+    assert!(bars[0].1.static_rows >= 1, "a static bar chart");
+    let periods = under("simulate_crook/simulate_crook_energy/energy_per_period/");
+    assert_eq!(periods.len(), 6, "{periods:#?}");
+    for (k, l) in &periods {
+        assert_eq!(l.rows, 4, "{k}: one row per period");
+    }
+}

@@ -3,6 +3,8 @@
 
 use super::run::{Duration, Run, run};
 use crate::analysis::cycle::{CycleInput, CycleMetrics, ProfileSeries, cycle_metrics};
+use crate::analysis::energy::{Capacitances, capacitances};
+use crate::analysis::energy_budget::BudgetMeter;
 use crate::experiment::load::drive_amplitude;
 use crate::experiment::spec::device::{DeviceExtras, device_extras};
 use crate::experiment::spec::drive::waveform_with_table;
@@ -42,6 +44,8 @@ pub struct SimulateResult {
     pub momentum_flux_per_area_profile: Option<f64>,
     /// Relative change of the peak Ū over the last period.
     pub last_change: Option<f64>,
+    /// The PZT's capacitances (the charge uses the laterally clamped one, C_p), F.
+    pub capacitances: Capacitances,
     /// The CFD export's files (relative to `cfd/`'s parent), when asked for.
     #[serde(skip)]
     pub cfd: Vec<(std::path::PathBuf, Vec<u8>)>,
@@ -84,13 +88,27 @@ pub fn compute(ctx: &Context<'_>, spec: &SimulateSpec) -> Result<SimulateResult,
     let drive = waveform_with_table(dr, amplitude, frequency_hz.unwrap_or(0.0), table);
     let duration = duration(ctx, spec, period_s, dt_s)?;
     let mut actuator = Actuator::new(device.clone(), cfg).map_err(|e| ctx.model_error(e))?;
+    let eps = extras.piezo.relative_permittivity_free;
+    let caps = capacitances(
+        &device,
+        eps,
+        extras.piezo.relative_permittivity_clamped,
+        f.grid.diaphragm_nodes,
+    )
+    .map_err(|e| ctx.model_error(e))?;
+    let mut meter = BudgetMeter::new(
+        &actuator,
+        caps.laterally_clamped,
+        extras.piezo.loss_tangent,
+        drive.voltage(0.0),
+    );
     let cancelled = || ctx.progress.cancelled();
     let run = run(
         &mut actuator,
         &drive,
         duration,
-        spec.max_points,
-        spec.cfd_samples,
+        (spec.max_points, spec.cfd_samples),
+        Some(&mut meter),
         &cancelled,
     )
     .map_err(|e| ctx.model_error(e))?;
@@ -122,6 +140,7 @@ pub fn compute(ctx: &Context<'_>, spec: &SimulateSpec) -> Result<SimulateResult,
         metrics,
         momentum_flux_per_area_profile: flux,
         last_change,
+        capacitances: caps,
         cfd,
     })
 }

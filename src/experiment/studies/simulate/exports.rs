@@ -1,11 +1,13 @@
 //! The `simulate` data files, in `<output>/<id>/`: `time_series.csv` (every column of
-//! the model's sample, SI, shortest round-trip decimals) and, when the table asks for
+//! the model's sample, SI, shortest round-trip decimals), `energy_budget.csv` (the
+//! energy budget per period, [`ENERGY_HEADER`]) and, when the table asks for
 //! it, `cfd/` — the CFD boundary-condition export of the last period
 //! ([`crate::output::cfd`]: OpenFOAM `uniformFixedValue` and
 //! `timeVaryingMappedFixedValue` plus CSV, jet along +z, outlet plane z = 0).
 
 use super::SimulateResult;
 use super::run::Run;
+use crate::analysis::energy_budget::EnergyBudget;
 use crate::experiment::Export;
 use crate::experiment::spec::{ExperimentFile, SimulateSpec};
 use crate::output::cfd::{CfdError, CfdOptions, CfdSeries, cfd_files};
@@ -22,6 +24,9 @@ pub fn exports(f: &ExperimentFile, spec: &SimulateSpec, r: &SimulateResult) -> V
         PathBuf::from("time_series.csv"),
         series_csv(f, r).into_bytes(),
     )];
+    if let Some(csv) = energy_csv(r) {
+        files.push((PathBuf::from("energy_budget.csv"), csv.into_bytes()));
+    }
     if spec.cfd_export {
         files.extend(r.cfd.iter().cloned());
     }
@@ -58,6 +63,60 @@ fn series_csv(f: &ExperimentFile, r: &SimulateResult) -> String {
         let _ = writeln!(csv, "{}", cells.join(","));
     }
     csv
+}
+
+/// Header of `energy_budget.csv`: the period (0 for the whole run from rest), then
+/// every term of [`EnergyBudget`] (J; stored energies as their change), the link
+/// residuals (J) and the PZT's extremes.
+pub const ENERGY_HEADER: &str = "period,supply_j,dielectric_loss_j,switching_loss_j,dielectric_energy_change_j,piezo_work_j,plate_energy_change_j,plate_damping_j,gas_work_j,cavity_energy_change_j,cavity_outflow_j,orifice_inflow_j,orifice_kinetic_energy_change_j,orifice_dissipation_j,orifice_compressibility_work_j,jet_kinetic_j,jet_kinetic_mean_j,closure_electrical_j,closure_plate_j,closure_cavity_j,closure_interface_j,closure_orifice_j,closure_total_j,peak_charge_c,peak_current_a,rms_current_a";
+
+/// The energy budget per period and of the whole run, one row each (None without a
+/// meter).
+fn energy_csv(r: &SimulateResult) -> Option<String> {
+    let total = r.run.energy?;
+    let mut csv = format!(
+        "# {}: energy budget per period (row 0: the whole run from rest), J\n{ENERGY_HEADER}\n",
+        r.device.name
+    );
+    let mut row = |period: usize, b: &EnergyBudget, extremes: [f64; 3]| {
+        let c = b.closures();
+        let mut cells = vec![period.to_string()];
+        cells.extend(
+            [
+                b.supply,
+                b.dielectric_loss,
+                b.switching_loss,
+                b.dielectric_energy,
+                b.piezo_work,
+                b.plate_energy,
+                b.plate_damping,
+                b.gas_work,
+                b.cavity_energy,
+                b.cavity_outflow,
+                b.orifice_inflow,
+                b.orifice_kinetic_energy,
+                b.orifice_dissipation,
+                b.orifice_compressibility_work,
+                b.jet_kinetic,
+                b.jet_kinetic_mean,
+                c.electrical,
+                c.plate,
+                c.cavity,
+                c.interface,
+                c.orifice,
+                c.total,
+            ]
+            .iter()
+            .chain(&extremes)
+            .map(|v| format_f64(*v)),
+        );
+        let _ = writeln!(csv, "{}", cells.join(","));
+    };
+    row(0, &total, [f64::NAN; 3]);
+    for (i, p) in r.run.period_energy.iter().enumerate() {
+        row(i + 1, &p.budget, [p.peak_charge, p.peak_current, p.rms_current]);
+    }
+    Some(csv)
 }
 
 /// Steps between rows of the series (its decimation stride).

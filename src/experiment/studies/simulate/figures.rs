@@ -1,9 +1,11 @@
 //! The `simulate` figure: Ū and Ū₁, the drive voltage, the cavity pressure and the
 //! centre deflection over the run; and, for a periodic drive, the outlet profile at
-//! eight phases of the last period.
+//! eight phases of the last period; the energy budget (bars of its terms over the
+//! last period, and the main terms period by period).
 
 use super::SimulateResult;
 use crate::experiment::spec::{ExperimentFile, SimulateSpec};
+use crate::analysis::energy_budget::EnergyBudget;
 use crate::figure::{Axis, Figure, Panel, Series};
 
 /// The figures.
@@ -35,7 +37,7 @@ pub fn figures(f: &ExperimentFile, _: &SimulateSpec, r: &SimulateResult) -> Vec<
         && c.profiles.len() >= 8
     {
         let mut panel = Panel::new(
-            "outlet profile over the last period",
+            "outlet profile u₂(r) at eight phases of the last period",
             Axis::linear("r (µm)"),
             Axis::linear("u₂ (m/s)"),
         );
@@ -55,9 +57,83 @@ pub fn figures(f: &ExperimentFile, _: &SimulateSpec, r: &SimulateResult) -> Vec<
         }
         figures.push(Figure::single(
             format!("{}_profile", f.id),
-            format!("{}: outlet profile u₂(r) at eight phases", f.title),
+            // The file's title alone: with a suffix it overran the single figure's width.
+            f.title.clone(),
             panel,
         ));
     }
+    figures.extend(energy_figure(f, r));
     figures
+}
+
+/// The energy budget: a bar of each term over the last period (or the whole run for
+/// a drive without a period), and the main terms period by period.
+fn energy_figure(f: &ExperimentFile, r: &SimulateResult) -> Option<Figure> {
+    let (budget, what) = match (r.run.period_energy.last(), r.run.energy) {
+        (Some(p), _) => (p.budget, "last period"),
+        (None, Some(b)) => (b, "whole run"),
+        _ => return None,
+    };
+    let terms = budget_terms(&budget);
+    let names: Vec<String> = terms.iter().map(|(n, _)| n.to_string()).collect();
+    let bars = Series::bars(
+        "energy",
+        terms.iter().enumerate().map(|(i, (_, e))| [i as f64, e * 1e6]),
+        0.7,
+    );
+    let mut panels = vec![
+        Panel::new(
+            format!("energy budget, {what}"),
+            Axis::categorical("term", names),
+            Axis::linear("energy (µJ)"),
+        )
+        .with_series(bars),
+    ];
+    let periods = &r.run.period_energy;
+    if periods.len() >= 2 {
+        let line = |name: &str, e: &dyn Fn(&EnergyBudget) -> f64| {
+            Series::line(
+                name,
+                periods
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| [(i + 1) as f64, e(&p.budget) * 1e6]),
+            )
+        };
+        panels.push(
+            Panel::new(
+                "energy per period",
+                Axis::linear("period"),
+                Axis::linear("energy (µJ)"),
+            )
+            .with_series(line("electrical input", &|b| b.electrical_input()))
+            .with_series(line("piezo work", &|b| b.piezo_work))
+            .with_series(line("damping", &|b| b.plate_damping))
+            .with_series(line("work on the gas", &|b| b.gas_work))
+            .with_series(line("orifice dissipation", &|b| b.orifice_dissipation))
+            .with_series(line("jet kinetic energy", &|b| b.jet_kinetic)),
+        );
+    }
+    let cols = panels.len();
+    Some(Figure::grid(
+        format!("{}_energy", f.id),
+        f.title.clone(),
+        (1, cols),
+        panels,
+    ))
+}
+
+/// The budget's terms in the order of the chain source → jet, J.
+pub fn budget_terms(b: &EnergyBudget) -> [(&'static str, f64); 9] {
+    [
+        ("electrical in", b.electrical_input()),
+        ("dielectric loss", b.dielectric_loss),
+        ("piezo work", b.piezo_work),
+        ("damping", b.plate_damping),
+        ("Δ plate energy", b.plate_energy),
+        ("work on gas", b.gas_work),
+        ("orifice dissipation", b.orifice_dissipation),
+        ("compressibility work", b.orifice_compressibility_work),
+        ("jet kinetic", b.jet_kinetic),
+    ]
 }

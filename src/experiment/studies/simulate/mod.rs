@@ -8,7 +8,9 @@
 //! [`crate::analysis::cycle`] (peak/RMS Ū, momentum flux, stroke length, Re, Stokes
 //! number, L₀/D and Holman et al.'s formation criterion) and the CFD export
 //! ([`crate::output::cfd`]). The outlet profile is Eq. 10 applied pointwise to the
-//! orifice's inlet profile (see `run.rs`).
+//! orifice's inlet profile (see `run.rs`). Every step is metered for the energy budget
+//! ([`crate::analysis::energy_budget`]): per period and for the whole run, in
+//! `energy_budget.csv`, the quantities, a figure and the report.
 
 mod compute;
 mod estimate;
@@ -19,7 +21,7 @@ mod report;
 pub mod run;
 
 pub use compute::SimulateResult;
-pub use exports::SERIES_HEADER;
+pub use exports::{ENERGY_HEADER, SERIES_HEADER};
 
 use crate::experiment::spec::{ExperimentFile, SimulateSpec};
 use crate::experiment::{Context, Export, StudyError};

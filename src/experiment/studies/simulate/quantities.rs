@@ -1,6 +1,6 @@
 //! The `simulate` headline numbers: the cycle metrics of the last period, Holman et
-//! al.'s formation verdict (1 = a jet forms), the periodic-state criterion, and the
-//! extremes of the run.
+//! al.'s formation verdict (1 = a jet forms), the periodic-state criterion, the
+//! extremes of the run, the PZT's capacitances and the energy budget.
 
 use super::SimulateResult;
 use crate::experiment::spec::{ExperimentFile, SimulateSpec};
@@ -59,6 +59,49 @@ pub fn quantities(f: &ExperimentFile, _: &SimulateSpec, r: &SimulateResult) -> V
     }
     if let Some(flux) = r.momentum_flux_per_area_profile {
         out.push(q("momentum_flux_per_area_profile_pa", flux, "Pa"));
+    }
+    out.extend(energy_quantities(r).into_iter().map(|(n, v, u)| q(n, v, u)));
+    out
+}
+
+/// The PZT's capacitances, and the energy budget of the last period (of the whole run
+/// without a period) with its powers, efficiencies and the closure of the whole chain.
+fn energy_quantities(r: &SimulateResult) -> Vec<(&'static str, f64, &'static str)> {
+    let c = &r.capacitances;
+    let mut out = vec![
+        ("pzt_capacitance_free_nf", c.free * 1e9, "nF"),
+        ("pzt_capacitance_dielectric_nf", c.laterally_clamped * 1e9, "nF"),
+        ("pzt_capacitance_effective_nf", c.effective * 1e9, "nF"),
+    ];
+    let last = r.run.period_energy.last();
+    let Some(b) = last.map(|p| p.budget).or(r.run.energy) else {
+        return out;
+    };
+    let uj = |x: f64| x * 1e6;
+    out.extend([
+        ("energy_electrical_uj", uj(b.electrical_input()), "µJ"),
+        ("energy_dielectric_loss_uj", uj(b.dielectric_loss), "µJ"),
+        ("energy_piezo_work_uj", uj(b.piezo_work), "µJ"),
+        ("energy_damping_uj", uj(b.plate_damping), "µJ"),
+        ("energy_gas_work_uj", uj(b.gas_work), "µJ"),
+        ("energy_orifice_dissipation_uj", uj(b.orifice_dissipation), "µJ"),
+        ("energy_jet_kinetic_uj", uj(b.jet_kinetic), "µJ"),
+        ("efficiency_electromechanical", b.electromechanical_efficiency(), "-"),
+        ("efficiency_overall", b.overall_efficiency(), "-"),
+        (
+            "energy_closure_relative",
+            b.closures().total / b.electrical_input(),
+            "-",
+        ),
+    ]);
+    if let (Some(p), Some(period)) = (last, r.period_s) {
+        out.extend([
+            ("electrical_power_mw", b.electrical_input() / period * 1e3, "mW"),
+            ("jet_power_mw", b.jet_kinetic / period * 1e3, "mW"),
+            ("peak_charge_uc", p.peak_charge * 1e6, "µC"),
+            ("peak_current_ma", p.peak_current * 1e3, "mA"),
+            ("rms_current_ma", p.rms_current * 1e3, "mA"),
+        ]);
     }
     out
 }

@@ -1,6 +1,6 @@
 //! The `simulate` report: the device as built (materials, gas, PZT constants), the
 //! run (Δt, length, periodic state), the cycle metrics with Holman et al.'s verdict,
-//! and where the data files are.
+//! the PZT's capacitances and the energy budget, and where the data files are.
 
 use super::SimulateResult;
 use super::exports::SERIES_HEADER;
@@ -15,6 +15,7 @@ pub fn report(f: &ExperimentFile, spec: &SimulateSpec, r: &SimulateResult) -> St
     device_paragraph(&mut md, r);
     run_paragraph(&mut md, spec, r);
     metrics_paragraph(&mut md, r);
+    energy_paragraph(&mut md, r);
     data_paragraph(&mut md, f, spec);
     md
 }
@@ -121,11 +122,56 @@ fn metrics_paragraph(md: &mut String, r: &SimulateResult) {
     }
 }
 
+/// The PZT's capacitances and the energy budget of the last period (or the run).
+fn energy_paragraph(md: &mut String, r: &SimulateResult) {
+    let c = &r.capacitances;
+    let (b, what) = match (r.run.period_energy.last(), r.run.energy) {
+        (Some(p), _) => (p.budget, "per period (the last)"),
+        (None, Some(b)) => (b, "over the whole run"),
+        _ => return,
+    };
+    let uj = |x: f64| sig(x * 1e6, 4);
+    let k = b.closures();
+    let rel = |x: f64| sig(x / b.electrical_input(), 2);
+    let _ = writeln!(
+        md,
+        "**Energy** {what}: PZT capacitance free {} nF (ε₃₃ᵀ), laterally clamped C_p = {} nF (the \
+         dielectric part of the charge Q = C_pV + Θᵀw: a bonded layer is free in thickness, held in \
+         plane), effective at rest {} nF. Electrical input {} µJ (dielectric loss {} µJ at tan δ = {}); \
+         piezo work on the plate {} µJ, of which structural damping {} µJ and work on the gas ∮(P_c − P_a)dΔV \
+         {} µJ; viscous dissipation in the orifice {} µJ, work of Eq. 11's compressibility terms {} µJ; \
+         jet kinetic-energy flux {} µJ (½ρ⟨u₂³⟩A; the model has no exit loss, so it is the budget's \
+         output, not one of its terms). Efficiency electromechanical {} (piezo work / electrical), \
+         overall {} (jet / electrical). Closure, relative to the input: source {}, plate {}, cavity {}, \
+         cavity → orifice {}, orifice {}, whole chain {} (module docs of `analysis::energy_budget`).\n",
+        sig(c.free * 1e9, 4),
+        sig(c.laterally_clamped * 1e9, 4),
+        sig(c.effective * 1e9, 4),
+        uj(b.electrical_input()),
+        uj(b.dielectric_loss),
+        sig(r.extras.piezo.loss_tangent, 3),
+        uj(b.piezo_work),
+        uj(b.plate_damping),
+        uj(b.gas_work),
+        uj(b.orifice_dissipation),
+        uj(b.orifice_compressibility_work),
+        uj(b.jet_kinetic),
+        sig(b.electromechanical_efficiency(), 4),
+        sig(b.overall_efficiency(), 3),
+        rel(k.electrical),
+        rel(k.plate),
+        rel(k.cavity),
+        rel(k.interface),
+        rel(k.orifice),
+        rel(k.total),
+    );
+}
+
 /// Where the data files are.
 fn data_paragraph(md: &mut String, f: &ExperimentFile, spec: &SimulateSpec) {
     let _ = writeln!(
         md,
-        "**Data** `{id}/time_series.csv` (columns `{SERIES_HEADER}`){}.",
+        "**Data** `{id}/time_series.csv` (columns `{SERIES_HEADER}`), `{id}/energy_budget.csv` (per period){}.",
         if spec.cfd_export {
             format!(
                 "; `{id}/cfd/`: the last period at {} samples as OpenFOAM `uniformFixedValue` (Ū(t)) and \

@@ -1,8 +1,10 @@
 //! The time loop of a `simulate` study: steps the coupled actuator for the requested
 //! duration (or until periodic), keeps an evenly decimated time series of bounded
-//! size, and the last period at every step with the outlet profile at the export
-//! samples.
+//! size, the last period at every step with the outlet profile at the export
+//! samples, and (given a [`BudgetMeter`]) the energy budget of the run and of each
+//! period with the PZT's peak charge and current.
 
+use crate::analysis::energy_budget::{BudgetMeter, EnergyBudget};
 use crate::analysis::periodic::PeakSettling;
 use crate::error::ModelError;
 use crate::model::actuator::{Actuator, Sample};
@@ -62,6 +64,62 @@ pub struct Run {
     pub last_cycle: Option<LastCycle>,
     /// Orifice radii of the profiles, m.
     pub radii: Vec<f64>,
+    /// The energy budget of the whole run from rest (with a meter).
+    pub energy: Option<EnergyBudget>,
+    /// The energy budget of each period (periodic drives, with a meter).
+    pub period_energy: Vec<PeriodEnergy>,
+}
+
+/// One period's energies and the PZT's electrical extremes over it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PeriodEnergy {
+    /// The budget of the period, J.
+    pub budget: EnergyBudget,
+    /// Largest |Q| over the period, C.
+    pub peak_charge: f64,
+    /// Largest |I| (step-mean current) over the period, A.
+    pub peak_current: f64,
+    /// RMS of the step-mean current over the period, A.
+    pub rms_current: f64,
+}
+
+/// Where every sample goes: the decimated series and the energy meter.
+struct Sinks<'m> {
+    series: Decimated,
+    meter: Option<&'m mut BudgetMeter>,
+    /// Since the period began: largest |Q|, |I| and Σ I², and the budget at its start.
+    peak_charge: f64,
+    peak_current: f64,
+    current_squares: f64,
+    start: EnergyBudget,
+}
+
+impl Sinks<'_> {
+    fn push(&mut self, index: u64, actuator: &Actuator) {
+        let s = actuator.sample();
+        self.series.push(index, s);
+        if let Some(m) = self.meter.as_deref_mut() {
+            m.observe(s, actuator);
+            self.peak_charge = self.peak_charge.max(m.charge().abs());
+            self.peak_current = self.peak_current.max(m.current().abs());
+            self.current_squares += m.current() * m.current();
+        }
+    }
+
+    /// Ends a period of `steps` steps: its energies, and the next one's start.
+    fn period(&mut self, steps: u64) -> Option<PeriodEnergy> {
+        let m = self.meter.as_deref()?;
+        let now = m.budget();
+        let out = PeriodEnergy {
+            budget: now.since(&self.start),
+            peak_charge: self.peak_charge,
+            peak_current: self.peak_current,
+            rms_current: (self.current_squares / steps.max(1) as f64).sqrt(),
+        };
+        self.start = now;
+        (self.peak_charge, self.peak_current, self.current_squares) = (0.0, 0.0, 0.0);
+        Some(out)
+    }
 }
 
 /// A series that keeps at most `2·max` evenly spaced samples: when full, every
@@ -109,14 +167,15 @@ fn export_steps(steps: u64, n: usize) -> Vec<u64> {
     v
 }
 
-/// Runs `actuator` under `drive`; `cancelled` is polled once per period (or every
-/// 10 000 steps).
+/// Runs `actuator` under `drive`, feeding every sample to `meter` if given (built for
+/// this actuator at rest); `cancelled` is polled once per period (or every 10 000
+/// steps).
 pub fn run(
     actuator: &mut Actuator,
     drive: &Waveform,
     duration: Duration,
-    max_points: usize,
-    cfd_samples: usize,
+    (max_points, cfd_samples): (usize, usize),
+    meter: Option<&mut BudgetMeter>,
     cancelled: &dyn Fn() -> bool,
 ) -> Result<Run, ModelError> {
     drive.validate()?;
@@ -130,17 +189,27 @@ pub fn run(
         ..Run::default()
     };
     series.push(0, &actuator.sample().clone());
+    let start = meter.as_deref().map(|m| m.budget()).unwrap_or_default();
+    let mut sinks = Sinks {
+        series,
+        meter,
+        peak_charge: 0.0,
+        peak_current: 0.0,
+        current_squares: 0.0,
+        start,
+    };
     let (period_steps, max_cycles, settling) = match duration {
         Duration::Steps(n) => {
             for i in 1..=n {
-                let s = *actuator.step(drive)?;
-                series.push(i, &s);
+                actuator.step(drive)?;
+                sinks.push(i, actuator);
                 if i.is_multiple_of(10_000) && cancelled() {
                     break;
                 }
             }
             out.steps = n;
-            out.series = series.samples;
+            out.energy = sinks.meter.as_deref().map(|m| m.budget());
+            out.series = sinks.series.samples;
             return Ok(out);
         }
         Duration::Cycles { count, steps } => (steps, count, None),
@@ -156,11 +225,12 @@ pub fn run(
         (period_steps, max_cycles, settling),
         cfd_samples,
         cancelled,
-        &mut series,
+        &mut sinks,
         &mut out,
     )?;
     out.steps = index;
-    out.series = series.samples;
+    out.energy = sinks.meter.as_deref().map(|m| m.budget());
+    out.series = sinks.series.samples;
     Ok(out)
 }
 
@@ -172,7 +242,7 @@ fn run_cycles(
     (period_steps, max_cycles, settling): (u64, u32, Option<PeakSettling>),
     cfd_samples: usize,
     cancelled: &dyn Fn() -> bool,
-    series: &mut Decimated,
+    sinks: &mut Sinks<'_>,
     out: &mut Run,
 ) -> Result<u64, ModelError> {
     let mut settling = settling;
@@ -186,7 +256,7 @@ fn run_cycles(
             if k > 0 {
                 actuator.step(drive)?;
                 index += 1;
-                series.push(index, actuator.sample());
+                sinks.push(index, actuator);
             }
             let s = *actuator.sample();
             peak = peak.max(s.jet_velocity);
@@ -200,6 +270,7 @@ fn run_cycles(
         }
         out.cycles += 1;
         out.cycle_peaks.push(peak);
+        out.period_energy.extend(sinks.period(period_steps));
         out.last_cycle = Some(cycle);
         if let Some(criterion) = settling.as_mut()
             && criterion.push(peak)
