@@ -8,10 +8,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use microjet::analysis::energy::dielectric_capacitance;
 use microjet::analysis::energy_budget::BudgetMeter;
 use microjet::experiment::studies::simulate::run::{Duration, run};
+use microjet::library::materials::piezoceramic;
 use microjet::model::actuator::{Actuator, SimulationConfig};
 use microjet::model::device::Device;
 use microjet::model::drive::Waveform;
-use microjet::library::materials::piezoceramic;
 use std::hint::black_box;
 
 fn simulate(c: &mut Criterion) {
@@ -35,8 +35,15 @@ fn simulate(c: &mut Criterion) {
                 steps: 200,
             };
             let sizes = (4000, 101);
-            let out = run(&mut actuator, &drive, duration, sizes, Some(&mut meter), &|| false)
-                .expect("runs");
+            let out = run(
+                &mut actuator,
+                &drive,
+                duration,
+                sizes,
+                Some(&mut meter),
+                &|| false,
+            )
+            .expect("runs");
             black_box(out.steps)
         })
     });

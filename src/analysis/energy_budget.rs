@@ -58,9 +58,15 @@
 //! differ by the dual-cell quadrature's O(Δr²). This link is where the reduced model
 //! (fully developed, linear variations along l) stops being a closed energy system, and
 //! its mismatch is reported, not hidden. The kinetic-energy flux ½ρ_a⟨u₂³⟩A_o of the jet
-//! is the budget's *output*, not one of its terms: Eq. 11 has no convective term, so the
+//! (its outflow part ⟨max(u₂, 0)³⟩ for the efficiency: the suction stroke draws a sink
+//! flow, not a jet) is the budget's *output*, not one of its terms: Eq. 11 has no convective term, so the
 //! model's mechanical energy equation contains no exit loss (the jet's energy is
-//! dissipated downstream, outside the model).
+//! dissipated downstream, outside the model). Nothing bounds it by the work on the gas:
+//! at the Crook device's plate resonance (20 V) the jet carries 3.6 × that work per
+//! period, its dynamic pressure ½ρŪ² (≈ 400 Pa) exceeding the cavity's pressure
+//! amplitude — the slug model's missing exit loss (lumped models add a nonlinear
+//! orifice resistance ∝ ½ρŪ|Ū| for it), so the overall efficiency jet / electrical is
+//! the model's, not a closed-budget bound.
 //!
 //! # The source
 //! The charge is Q = C_pV + Θᵀw ([`crate::analysis::energy`], C_p the laterally
@@ -75,6 +81,7 @@
 
 use crate::analysis::energy::{dot, jet_kinetic_fluxes};
 use crate::model::actuator::{Actuator, Sample};
+use crate::model::orifice::cross_section_mean;
 use std::f64::consts::PI;
 
 /// The energies of a run, J: flows integrated from t = 0 and stored energies at the
@@ -110,8 +117,12 @@ pub struct EnergyBudget {
     pub orifice_dissipation: f64,
     /// The work of Eq. 11's two compressibility terms.
     pub orifice_compressibility_work: f64,
-    /// ∫½ρ_a⟨u₂³⟩πR_o² dt: the jet's kinetic-energy flux (outlet profile).
+    /// ∫½ρ_a⟨u₂³⟩πR_o² dt: the net kinetic-energy flux through the outlet (outlet
+    /// profile; the suction stroke counts negative).
     pub jet_kinetic: f64,
+    /// ∫½ρ_a⟨max(u₂, 0)³⟩πR_o² dt: the kinetic energy the jet carries out (outflow
+    /// only), the output the overall efficiency counts.
+    pub jet_kinetic_out: f64,
     /// The same with Ū only (⟨u₂³⟩ → Ū³).
     pub jet_kinetic_mean: f64,
 }
@@ -156,6 +167,7 @@ impl EnergyBudget {
                 start.orifice_compressibility_work,
             ),
             jet_kinetic: d(self.jet_kinetic, start.jet_kinetic),
+            jet_kinetic_out: d(self.jet_kinetic_out, start.jet_kinetic_out),
             jet_kinetic_mean: d(self.jet_kinetic_mean, start.jet_kinetic_mean),
         }
     }
@@ -171,9 +183,9 @@ impl EnergyBudget {
         self.piezo_work / self.electrical_input()
     }
 
-    /// Jet kinetic energy / electrical input.
+    /// Jet kinetic energy carried out / electrical input.
     pub fn overall_efficiency(&self) -> f64 {
-        self.jet_kinetic / self.electrical_input()
+        self.jet_kinetic_out / self.electrical_input()
     }
 
     /// The residual of each link (module docs).
@@ -208,7 +220,8 @@ struct Previous {
     swept: f64,
     /// h·ṁ, W.
     exergy_flux: f64,
-    jet: (f64, f64),
+    /// Net, mean-velocity and outflow kinetic-energy fluxes, W.
+    jet: [f64; 3],
     w: Vec<f64>,
     v: Vec<f64>,
     /// The orifice's inlet profile at the unknowns (wall excluded).
@@ -308,23 +321,41 @@ impl BudgetMeter {
         self.electrical_and_plate(s, actuator, dt);
         let p = &self.previous;
         let b = &mut self.budget;
-        b.gas_work += 0.5 * (p.pressure + s.cavity_pressure - 2.0 * pa) * (s.swept_volume - p.swept);
+        b.gas_work +=
+            0.5 * (p.pressure + s.cavity_pressure - 2.0 * pa) * (s.swept_volume - p.swept);
         let volume = self.rest_volume - s.swept_volume;
         b.cavity_energy = cavity_exergy(actuator, self.process_index, volume, s);
         let exergy_flux = enthalpy(actuator, self.process_index, s.cavity_density) * s.mass_flow;
         b.cavity_outflow += 0.5 * dt * (p.exergy_flux + exergy_flux);
         self.orifice(s, actuator, dt);
-        let jet = jet_kinetic_fluxes(s, actuator, &mut self.cubes);
+        let jet = self.jet_fluxes(s, actuator);
         let p = &mut self.previous;
         let b = &mut self.budget;
-        b.jet_kinetic_mean += 0.5 * dt * (p.jet.0 + jet.0);
-        b.jet_kinetic += 0.5 * dt * (p.jet.1 + jet.1);
+        b.jet_kinetic += 0.5 * dt * (p.jet[0] + jet[0]);
+        b.jet_kinetic_mean += 0.5 * dt * (p.jet[1] + jet[1]);
+        b.jet_kinetic_out += 0.5 * dt * (p.jet[2] + jet[2]);
         p.jet = jet;
         p.exergy_flux = exergy_flux;
         p.pressure = s.cavity_pressure;
         p.density = s.cavity_density;
         p.swept = s.swept_volume;
         p.voltage = s.voltage;
+    }
+
+    /// The jet's net, mean-velocity and outflow kinetic-energy fluxes at `s`, W.
+    fn jet_fluxes(&mut self, s: &Sample, actuator: &Actuator) -> [f64; 3] {
+        let (mean, net) = jet_kinetic_fluxes(s, actuator, &mut self.cubes);
+        let Some(orifice) = actuator.orifice() else {
+            return [0.0; 3];
+        };
+        // The cubes of u₂ are left in `cubes`: their positive part is the outflow's.
+        for c in &mut self.cubes {
+            *c = c.max(0.0);
+        }
+        let d = actuator.device();
+        let k = 0.5 * d.air.ambient_density * (PI * d.orifice.radius.powi(2));
+        let out = k * cross_section_mean(orifice.radii(), &self.cubes);
+        [net, mean, out]
     }
 
     /// The source, the PZT and the plate's energy and damping of the last step.

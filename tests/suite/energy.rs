@@ -78,7 +78,10 @@ fn the_plate_and_source_balances_close_to_round_off() {
             let electrical = c.electrical.abs() / b.supply.abs().max(b.dielectric_energy);
             eprintln!("{env:?}: plate {plate:e}, electrical {electrical:e}");
             assert!(plate < 1e-12, "{env:?}: plate residual {plate:e}");
-            assert!(electrical < 1e-12, "{env:?}: source residual {electrical:e}");
+            assert!(
+                electrical < 1e-12,
+                "{env:?}: source residual {electrical:e}"
+            );
         }
         let last = budgets.last().unwrap();
         assert!(last.plate_damping > 0.0 && last.piezo_work > 0.0);
@@ -107,7 +110,10 @@ fn the_orifice_balance_closes_to_round_off_and_its_compressibility_work_is_measu
         assert!(b.orifice_dissipation > 0.0 && b.orifice_inflow > 0.0);
         if compressible {
             // The terms do work: without it the balance would miss by that much.
-            assert!(compressibility > 1e-9 && compressibility < 0.1, "{compressibility}");
+            assert!(
+                compressibility > 1e-9 && compressibility < 0.1,
+                "{compressibility}"
+            );
         } else {
             assert_eq!(b.orifice_compressibility_work, 0.0);
         }
@@ -138,8 +144,13 @@ fn the_whole_budget_closes_per_period_and_the_cavity_link_is_second_order() {
         assert!(c.orifice.abs() < 1e-10 * input);
         // The whole chain: dominated by the interface (next test), 0.3 % of the input.
         assert!(c.total.abs() < 5e-3 * input, "{c:?}");
-        assert!((c.total - c.interface).abs() < 0.1 * c.interface.abs(), "{c:?}");
+        assert!(
+            (c.total - c.interface).abs() < 0.1 * c.interface.abs(),
+            "{c:?}"
+        );
         assert!(period.overall_efficiency() > 0.0 && period.overall_efficiency() < 1.0);
+        // The outflow's share exceeds the net flux (the suction stroke counts negative).
+        assert!(period.jet_kinetic_out > period.jet_kinetic.abs());
         assert!(period.electromechanical_efficiency() < 1.0);
     }
     eprintln!("cavity link residual / gas work: {cavity:?}");
@@ -171,7 +182,11 @@ fn the_dielectric_loss_of_a_sine_is_pi_c_v_squared_tan_delta_per_cycle() {
     let period = budgets[2].since(&budgets[1]);
     let expected = PI * c_p * 20.0 * 20.0 * tan_delta;
     let error = (period.dielectric_loss / expected - 1.0).abs();
-    assert!(error < 1e-12, "{} vs {expected}: {error:e}", period.dielectric_loss);
+    assert!(
+        error < 1e-12,
+        "{} vs {expected}: {error:e}",
+        period.dielectric_loss
+    );
 }
 
 #[test]

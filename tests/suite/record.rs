@@ -256,7 +256,10 @@ fn a_simulate_study_records_its_series_profiles_and_energy_budget() {
     rec.finish().expect("finish");
     let logged = read_back(storage.take());
     let under = |prefix: &str| -> Vec<(&String, &Logged)> {
-        logged.iter().filter(|(k, _)| k.starts_with(prefix)).collect()
+        logged
+            .iter()
+            .filter(|(k, _)| k.starts_with(prefix))
+            .collect()
     };
     let series = under("simulate_crook/simulate_crook/jet_velocity/");
     assert_eq!(series.len(), 2, "Ū and Ū₁: {:#?}", logged.keys());

@@ -147,13 +147,17 @@ impl PlateStepper {
     /// [`Self::deflection`] written into `out` (length [`Plate::n_free`]), without
     /// allocating: for observers that read the state every step.
     pub fn deflection_into(&self, out: &mut [f64]) {
-        self.solver.layout().natural_into(&self.w, self.w_middle, out);
+        self.solver
+            .layout()
+            .natural_into(&self.w, self.w_middle, out);
     }
 
     /// [`Self::velocity`] written into `out` (length [`Plate::n_free`]), without
     /// allocating.
     pub fn velocity_into(&self, out: &mut [f64]) {
-        self.solver.layout().natural_into(&self.v, self.v_middle, out);
+        self.solver
+            .layout()
+            .natural_into(&self.v, self.v_middle, out);
     }
 
     /// Committed deflection of the centre node, m (O(1)).

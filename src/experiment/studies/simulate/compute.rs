@@ -88,20 +88,7 @@ pub fn compute(ctx: &Context<'_>, spec: &SimulateSpec) -> Result<SimulateResult,
     let drive = waveform_with_table(dr, amplitude, frequency_hz.unwrap_or(0.0), table);
     let duration = duration(ctx, spec, period_s, dt_s)?;
     let mut actuator = Actuator::new(device.clone(), cfg).map_err(|e| ctx.model_error(e))?;
-    let eps = extras.piezo.relative_permittivity_free;
-    let caps = capacitances(
-        &device,
-        eps,
-        extras.piezo.relative_permittivity_clamped,
-        f.grid.diaphragm_nodes,
-    )
-    .map_err(|e| ctx.model_error(e))?;
-    let mut meter = BudgetMeter::new(
-        &actuator,
-        caps.laterally_clamped,
-        extras.piezo.loss_tangent,
-        drive.voltage(0.0),
-    );
+    let (caps, mut meter) = energy_meter(ctx, &extras, &actuator, drive.voltage(0.0))?;
     let cancelled = || ctx.progress.cancelled();
     let run = run(
         &mut actuator,
@@ -143,6 +130,32 @@ pub fn compute(ctx: &Context<'_>, spec: &SimulateSpec) -> Result<SimulateResult,
         capacitances: caps,
         cfd,
     })
+}
+
+/// The PZT's capacitances and the energy meter of `actuator` (at rest), the source
+/// jumping to `initial_voltage` at t = 0⁺. The charge's dielectric part is the
+/// laterally clamped C_p ([`crate::analysis::energy`] module docs: a bonded layer is
+/// free in thickness and held in plane by the plate).
+fn energy_meter(
+    ctx: &Context<'_>,
+    extras: &DeviceExtras,
+    actuator: &Actuator,
+    initial_voltage: f64,
+) -> Result<(Capacitances, BudgetMeter), StudyError> {
+    let caps = capacitances(
+        actuator.device(),
+        extras.piezo.relative_permittivity_free,
+        extras.piezo.relative_permittivity_clamped,
+        actuator.config().diaphragm_nodes,
+    )
+    .map_err(|e| ctx.model_error(e))?;
+    let meter = BudgetMeter::new(
+        actuator,
+        caps.laterally_clamped,
+        extras.piezo.loss_tangent,
+        initial_voltage,
+    );
+    Ok((caps, meter))
 }
 
 /// The drive as the run needs it: the table of a tabulated drive, the amplitude

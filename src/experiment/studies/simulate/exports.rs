@@ -68,7 +68,7 @@ fn series_csv(f: &ExperimentFile, r: &SimulateResult) -> String {
 /// Header of `energy_budget.csv`: the period (0 for the whole run from rest), then
 /// every term of [`EnergyBudget`] (J; stored energies as their change), the link
 /// residuals (J) and the PZT's extremes.
-pub const ENERGY_HEADER: &str = "period,supply_j,dielectric_loss_j,switching_loss_j,dielectric_energy_change_j,piezo_work_j,plate_energy_change_j,plate_damping_j,gas_work_j,cavity_energy_change_j,cavity_outflow_j,orifice_inflow_j,orifice_kinetic_energy_change_j,orifice_dissipation_j,orifice_compressibility_work_j,jet_kinetic_j,jet_kinetic_mean_j,closure_electrical_j,closure_plate_j,closure_cavity_j,closure_interface_j,closure_orifice_j,closure_total_j,peak_charge_c,peak_current_a,rms_current_a";
+pub const ENERGY_HEADER: &str = "period,supply_j,dielectric_loss_j,switching_loss_j,dielectric_energy_change_j,piezo_work_j,plate_energy_change_j,plate_damping_j,gas_work_j,cavity_energy_change_j,cavity_outflow_j,orifice_inflow_j,orifice_kinetic_energy_change_j,orifice_dissipation_j,orifice_compressibility_work_j,jet_kinetic_j,jet_kinetic_out_j,jet_kinetic_mean_j,closure_electrical_j,closure_plate_j,closure_cavity_j,closure_interface_j,closure_orifice_j,closure_total_j,peak_charge_c,peak_current_a,rms_current_a";
 
 /// The energy budget per period and of the whole run, one row each (None without a
 /// meter).
@@ -98,6 +98,7 @@ fn energy_csv(r: &SimulateResult) -> Option<String> {
                 b.orifice_dissipation,
                 b.orifice_compressibility_work,
                 b.jet_kinetic,
+                b.jet_kinetic_out,
                 b.jet_kinetic_mean,
                 c.electrical,
                 c.plate,
@@ -114,7 +115,11 @@ fn energy_csv(r: &SimulateResult) -> Option<String> {
     };
     row(0, &total, [f64::NAN; 3]);
     for (i, p) in r.run.period_energy.iter().enumerate() {
-        row(i + 1, &p.budget, [p.peak_charge, p.peak_current, p.rms_current]);
+        row(
+            i + 1,
+            &p.budget,
+            [p.peak_charge, p.peak_current, p.rms_current],
+        );
     }
     Some(csv)
 }

@@ -4,8 +4,8 @@
 //! last period, and the main terms period by period).
 
 use super::SimulateResult;
-use crate::experiment::spec::{ExperimentFile, SimulateSpec};
 use crate::analysis::energy_budget::EnergyBudget;
+use crate::experiment::spec::{ExperimentFile, SimulateSpec};
 use crate::figure::{Axis, Figure, Panel, Series};
 
 /// The figures.
@@ -78,7 +78,10 @@ fn energy_figure(f: &ExperimentFile, r: &SimulateResult) -> Option<Figure> {
     let names: Vec<String> = terms.iter().map(|(n, _)| n.to_string()).collect();
     let bars = Series::bars(
         "energy",
-        terms.iter().enumerate().map(|(i, (_, e))| [i as f64, e * 1e6]),
+        terms
+            .iter()
+            .enumerate()
+            .map(|(i, (_, e))| [i as f64, e * 1e6]),
         0.7,
     );
     let mut panels = vec![
@@ -111,7 +114,7 @@ fn energy_figure(f: &ExperimentFile, r: &SimulateResult) -> Option<Figure> {
             .with_series(line("damping", &|b| b.plate_damping))
             .with_series(line("work on the gas", &|b| b.gas_work))
             .with_series(line("orifice dissipation", &|b| b.orifice_dissipation))
-            .with_series(line("jet kinetic energy", &|b| b.jet_kinetic)),
+            .with_series(line("jet kinetic energy out", &|b| b.jet_kinetic_out)),
         );
     }
     let cols = panels.len();
@@ -134,6 +137,6 @@ pub fn budget_terms(b: &EnergyBudget) -> [(&'static str, f64); 9] {
         ("work on gas", b.gas_work),
         ("orifice dissipation", b.orifice_dissipation),
         ("compressibility work", b.orifice_compressibility_work),
-        ("jet kinetic", b.jet_kinetic),
+        ("jet kinetic (out)", b.jet_kinetic_out),
     ]
 }

@@ -70,7 +70,11 @@ fn energy_quantities(r: &SimulateResult) -> Vec<(&'static str, f64, &'static str
     let c = &r.capacitances;
     let mut out = vec![
         ("pzt_capacitance_free_nf", c.free * 1e9, "nF"),
-        ("pzt_capacitance_dielectric_nf", c.laterally_clamped * 1e9, "nF"),
+        (
+            "pzt_capacitance_dielectric_nf",
+            c.laterally_clamped * 1e9,
+            "nF",
+        ),
         ("pzt_capacitance_effective_nf", c.effective * 1e9, "nF"),
     ];
     let last = r.run.period_energy.last();
@@ -84,9 +88,18 @@ fn energy_quantities(r: &SimulateResult) -> Vec<(&'static str, f64, &'static str
         ("energy_piezo_work_uj", uj(b.piezo_work), "µJ"),
         ("energy_damping_uj", uj(b.plate_damping), "µJ"),
         ("energy_gas_work_uj", uj(b.gas_work), "µJ"),
-        ("energy_orifice_dissipation_uj", uj(b.orifice_dissipation), "µJ"),
-        ("energy_jet_kinetic_uj", uj(b.jet_kinetic), "µJ"),
-        ("efficiency_electromechanical", b.electromechanical_efficiency(), "-"),
+        (
+            "energy_orifice_dissipation_uj",
+            uj(b.orifice_dissipation),
+            "µJ",
+        ),
+        ("energy_jet_kinetic_out_uj", uj(b.jet_kinetic_out), "µJ"),
+        ("energy_jet_kinetic_net_uj", uj(b.jet_kinetic), "µJ"),
+        (
+            "efficiency_electromechanical",
+            b.electromechanical_efficiency(),
+            "-",
+        ),
         ("efficiency_overall", b.overall_efficiency(), "-"),
         (
             "energy_closure_relative",
@@ -96,8 +109,12 @@ fn energy_quantities(r: &SimulateResult) -> Vec<(&'static str, f64, &'static str
     ]);
     if let (Some(p), Some(period)) = (last, r.period_s) {
         out.extend([
-            ("electrical_power_mw", b.electrical_input() / period * 1e3, "mW"),
-            ("jet_power_mw", b.jet_kinetic / period * 1e3, "mW"),
+            (
+                "electrical_power_mw",
+                b.electrical_input() / period * 1e3,
+                "mW",
+            ),
+            ("jet_power_mw", b.jet_kinetic_out / period * 1e3, "mW"),
             ("peak_charge_uc", p.peak_charge * 1e6, "µC"),
             ("peak_current_ma", p.peak_current * 1e3, "mA"),
             ("rms_current_ma", p.rms_current * 1e3, "mA"),

@@ -140,8 +140,11 @@ fn energy_paragraph(md: &mut String, r: &SimulateResult) {
          plane), effective at rest {} nF. Electrical input {} µJ (dielectric loss {} µJ at tan δ = {}); \
          piezo work on the plate {} µJ, of which structural damping {} µJ and work on the gas ∮(P_c − P_a)dΔV \
          {} µJ; viscous dissipation in the orifice {} µJ, work of Eq. 11's compressibility terms {} µJ; \
-         jet kinetic-energy flux {} µJ (½ρ⟨u₂³⟩A; the model has no exit loss, so it is the budget's \
-         output, not one of its terms). Efficiency electromechanical {} (piezo work / electrical), \
+         jet kinetic energy carried out {} µJ (½ρ⟨max(u₂, 0)³⟩A over the outflow; net through the \
+         outlet {} µJ). The model has no exit loss (Eq. 11 has no convective term), so the jet's \
+         kinetic energy is not drawn from the budget: it is {} × the work on the gas, and where that \
+         exceeds 1 the overall efficiency overstates what a device paying the exit's dynamic \
+         pressure would deliver. Efficiency electromechanical {} (piezo work / electrical), \
          overall {} (jet / electrical). Closure, relative to the input: source {}, plate {}, cavity {}, \
          cavity → orifice {}, orifice {}, whole chain {} (module docs of `analysis::energy_budget`).\n",
         sig(c.free * 1e9, 4),
@@ -155,7 +158,9 @@ fn energy_paragraph(md: &mut String, r: &SimulateResult) {
         uj(b.gas_work),
         uj(b.orifice_dissipation),
         uj(b.orifice_compressibility_work),
+        uj(b.jet_kinetic_out),
         uj(b.jet_kinetic),
+        sig(b.jet_kinetic_out / b.gas_work, 3),
         sig(b.electromechanical_efficiency(), 4),
         sig(b.overall_efficiency(), 3),
         rel(k.electrical),
