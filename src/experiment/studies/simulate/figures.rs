@@ -126,17 +126,20 @@ fn energy_figure(f: &ExperimentFile, r: &SimulateResult) -> Option<Figure> {
     ))
 }
 
-/// The budget's terms in the order of the chain source → jet, J.
+/// The budget's terms in the order of the chain source → jet, J, with labels short
+/// enough for the bars: electrical input, dielectric loss, piezo work, damping, change of
+/// the plate's energy, work on the gas, orifice (viscous) dissipation, compressibility
+/// terms' work, jet kinetic energy out.
 pub fn budget_terms(b: &EnergyBudget) -> [(&'static str, f64); 9] {
     [
-        ("electrical in", b.electrical_input()),
-        ("dielectric loss", b.dielectric_loss),
-        ("piezo work", b.piezo_work),
+        ("electric", b.electrical_input()),
+        ("tan δ", b.dielectric_loss),
+        ("piezo", b.piezo_work),
         ("damping", b.plate_damping),
-        ("Δ plate energy", b.plate_energy),
-        ("work on gas", b.gas_work),
-        ("orifice dissipation", b.orifice_dissipation),
-        ("compressibility work", b.orifice_compressibility_work),
-        ("jet kinetic (out)", b.jet_kinetic_out),
+        ("ΔE plate", b.plate_energy),
+        ("gas", b.gas_work),
+        ("viscous", b.orifice_dissipation),
+        ("compress.", b.orifice_compressibility_work),
+        ("jet out", b.jet_kinetic_out),
     ]
 }
