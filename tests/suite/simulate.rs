@@ -156,3 +156,22 @@ fn the_burst_example_exports_its_series_and_last_period_for_cfd() {
         u[100]
     );
 }
+
+#[test]
+fn a_jet_whose_kinetic_energy_the_model_does_not_charge_is_flagged() {
+    // The helium device's jet carries more kinetic energy out than the plate does work
+    // on the gas (overall efficiency > 1): Eq. 11 has no exit loss, and the study says so.
+    let exp = load_experiment("simulate_stainless_helium.toml");
+    let out = run_study(&exp);
+    let id = &exp.file.id;
+    let jet = quantity_value(&out, &format!("{id}.energy_jet_kinetic_out_uj"));
+    let gas = quantity_value(&out, &format!("{id}.energy_gas_work_uj"));
+    assert!(jet > gas, "{jet} vs {gas}");
+    let flagged: Vec<_> = out
+        .warnings
+        .iter()
+        .filter(|w| w.contains("[jet_energy_unpaid]"))
+        .collect();
+    assert_eq!(flagged.len(), 1, "{:?}", out.warnings);
+    assert!(flagged[0].contains(&format!("{:.3} ×", jet / gas)), "{}", flagged[0]);
+}

@@ -69,6 +69,10 @@ impl super::Study for Simulate {
         report::report(f, s, r)
     }
 
+    fn warnings(_f: &ExperimentFile, _s: &SimulateSpec, r: &SimulateResult) -> Vec<String> {
+        report::warnings(r)
+    }
+
     fn exports(f: &ExperimentFile, s: &SimulateSpec, r: &SimulateResult) -> Vec<Export> {
         exports::exports(f, s, r)
     }

@@ -9,6 +9,26 @@ use crate::experiment::spec::{ExperimentFile, SimulateSpec};
 use crate::experiment::studies::common::sig;
 use std::fmt::Write;
 
+/// The study's warnings: a jet whose kinetic energy exceeds the work done on the gas
+/// (Eq. 11 has no exit loss, so the model does not charge the jet for it: the overall
+/// efficiency is then no bound on a real device's, and above 1 it is plainly unphysical).
+pub fn warnings(r: &SimulateResult) -> Vec<String> {
+    let Some(b) = r.run.period_energy.last().map(|p| p.budget).or(r.run.energy) else {
+        return vec![];
+    };
+    if !(b.jet_kinetic_out > b.gas_work && b.gas_work > 0.0) {
+        return vec![];
+    }
+    vec![format!(
+        "the jet carries {:.3} × the work done on the gas out as kinetic energy (overall efficiency {}): \
+         the model's orifice (Eq. 11, fully developed flow) has no entry or exit loss, so its jet kinetic \
+         energy is not drawn from the energy budget — read the overall efficiency as the model's, not a \
+         device's [jet_energy_unpaid]",
+        b.jet_kinetic_out / b.gas_work,
+        sig(b.overall_efficiency(), 3)
+    )]
+}
+
 /// The Markdown section.
 pub fn report(f: &ExperimentFile, spec: &SimulateSpec, r: &SimulateResult) -> String {
     let mut md = String::new();
