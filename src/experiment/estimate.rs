@@ -4,7 +4,7 @@
 //!
 //! Every kind's `estimate.rs` fills an [`Estimate`]: how many simulations of how many
 //! time steps on which grid ([`Estimate::runs`]), what else it computes and what that
-//! costs ([`Estimate::work`]: static plate solves, dense modal analyses, conic solves,
+//! costs ([`Estimate::work`]: static plate solves, modal analyses, conic solves,
 //! design evaluations), what it holds in memory ([`Estimate::record`]), the fields that
 //! drive the cost ([`Estimate::driver`]) and the progress total its `compute` counts up
 //! to. Where a study adapts (a periodic state reached early, a bisection's bracket
@@ -12,7 +12,7 @@
 //! that depend on the result, one crossing per model (the usual case), and says so.
 //!
 //! Its time step and durations are judged against the device's own time scales
-//! ([`TimeScales`], from `theory.rs` and the plate's mode 1 by inverse iteration):
+//! ([`TimeScales`], from `theory.rs` and the plate's mode 1 by subspace iteration):
 //!
 //! * Δt must resolve the shortest period the study resolves (plate mode 1, the Helmholtz
 //!   period of Eq. 13 where the gas is simulated, the drive period of a sine) with at
@@ -38,7 +38,7 @@
 //! Cost constants. A time step: the release criterion medians of `benches/coupled_step.rs`
 //! quoted in the README ("Speed": 0.40 µs per coupled step at N_d = N_o = 20, 1.22 µs at
 //! 80, 0.46 µs per vacuum plate step at N_d = 80), times [`DEV_MARGIN`]. The other work
-//! (static solves, dense modal analyses, linearised responses, conic solves, design
+//! (static solves, modal analyses, linearised responses, conic solves, design
 //! evaluations): one call timed with `Instant` in the dev profile (which builds microjet
 //! and nalgebra at opt-level 3, clarabel at 2) on this 2-core machine while other builds
 //! ran, 2026-12-16; the largest per-node value over N_d = 80, 200, 400. Every shipped
@@ -53,6 +53,9 @@ use crate::model::device::Device;
 use crate::model::modal::{Mode, fundamental_mode};
 use crate::model::plate::Plate;
 use crate::theory;
+
+mod refusal;
+pub use refusal::{Limits, number};
 
 /// Most time steps a run may take unless the file or the command line accepts more.
 pub const MAX_STEPS: f64 = 1e9;
@@ -79,10 +82,10 @@ pub const STEP_ORIFICE_NODE_S: f64 = 0.0095e-6;
 /// A static plate solve per node (assembly, banded factorisation, one solve), s
 /// (measured 0.12, 0.32, 0.26 µs per node at N_d = 80, 200, 400: module doc).
 pub const STATIC_SOLVE_NODE_S: f64 = 0.35e-6;
-/// A dense modal analysis per node³ (nalgebra's symmetric eigensolver), s (measured
-/// 10 ms, 65 ms, 0.43 s at N_d = 80, 200, 400, i.e. 20, 8.2, 6.8 ns per node³: module
-/// doc; at the 80 nodes of the paper's grids it is a few milliseconds either way).
-pub const DENSE_MODES_NODE3_S: f64 = 8.5e-9;
+/// A modal analysis (three modes by subspace iteration, `model::modal`) per plate node,
+/// s (measured 0.62, 1.8, 2.2, 6.2 ms at N_d = 80, 200, 400, 1000, i.e. 7.7, 9.1, 5.4,
+/// 6.2 µs per node, under a load of 17 on the 2 cores; mode 1 alone is 2–5 µs per node).
+pub const MODAL_NODE_S: f64 = 10e-6;
 /// A linearised frequency response per plate node³ (its dense complex solve), s
 /// (measured 3.2 ms, 40 ms, 0.28 s at N_d = 80, 200, 400, i.e. 6.2, 5.0, 4.4 ns per
 /// node³: module doc).
@@ -140,9 +143,18 @@ pub struct Estimate {
     pub records: Vec<String>,
     /// Problems of the time step and durations: (field, message).
     pub problems: Vec<(String, String)>,
+    /// Why the counts are upper bounds, where the study stops early ("periodic runs
+    /// counted at `crossing.max_cycles`; most settle sooner"): refusals then say
+    /// "at most".
+    pub upper_bound: Option<String>,
 }
 
 impl Estimate {
+    /// Marks the counts as upper bounds, for `why` (see [`Estimate::upper_bound`]).
+    pub fn bounded_above(&mut self, why: &str) {
+        self.upper_bound = Some(why.to_string());
+    }
+
     /// `count` simulations of `steps_each` time steps, each step costing `step_s` (s,
     /// [`step_seconds`]).
     pub fn runs(&mut self, what: &str, count: f64, steps_each: f64, step_s: f64) {
@@ -288,122 +300,12 @@ impl Estimate {
         }
     }
 
-    /// Why the estimate is over `limits`, or None when it is within them.
-    pub fn refusal(&self, limits: &Limits) -> Option<String> {
-        // NaN is over every limit.
-        let over = |value: f64, limit: f64| {
-            !matches!(
-                value.partial_cmp(&limit),
-                Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
-            )
-        };
-        let mut reasons = vec![];
-        if over(self.steps, limits.steps) {
-            reasons.push(format!(
-                "needs ≈ {} time steps ({}), above the limit of {}",
-                number(self.steps),
-                self.parts.join(", "),
-                number(limits.steps)
-            ));
-        }
-        if over(self.bytes, limits.bytes) {
-            reasons.push(format!(
-                "keeps ≈ {} of recordings ({}), above the limit of {}",
-                bytes(self.bytes),
-                self.records.join(", "),
-                bytes(limits.bytes)
-            ));
-        }
-        if over(self.seconds, limits.seconds) {
-            // The parts are named once: with the steps when those are over too.
-            let what = if !reasons.is_empty() {
-                String::new()
-            } else if self.parts.is_empty() {
-                " (no time stepping)".to_string()
-            } else {
-                format!(" ({})", self.parts.join(", "))
-            };
-            reasons.push(format!(
-                "would compute for ≈ {}{what}, above the limit of {}",
-                duration(self.seconds),
-                duration(limits.seconds)
-            ));
-        }
-        if reasons.is_empty() {
-            return None;
-        }
-        let drivers = if self.drivers.is_empty() {
-            "the study's sizes".to_string()
-        } else {
-            self.drivers.join(", ")
-        };
-        let only_memory = !over(self.steps, limits.steps) && !over(self.seconds, limits.seconds);
-        let proceed = if only_memory {
-            "reduce them (no override lifts the memory limit: past it the process could \
-             only abort)"
-                .to_string()
-        } else {
-            format!(
-                "reduce them, or accept the cost with `allow_long_run = true` (or \
-                 `max_steps = {}`) at the top of the file, before its first table, or run \
-                 `reproduce --allow-long`",
-                ((self.steps * 1.01).ceil() as u64).max(1)
-            )
-        };
-        Some(format!(
-            "the study {}. The cost is driven by {drivers}: {proceed}",
-            reasons.join("; "),
-        ))
-    }
-
     /// The field a refusal is reported at.
     pub fn refusal_field(&self) -> String {
         self.drivers
             .first()
             .cloned()
             .unwrap_or_else(|| "kind".to_string())
-    }
-}
-
-/// The limits a run is held to.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Limits {
-    /// Most time steps.
-    pub steps: f64,
-    /// Most bytes of recordings.
-    pub bytes: f64,
-    /// Longest projected computing time, s.
-    pub seconds: f64,
-}
-
-impl Limits {
-    /// The limits of a file that says nothing about them.
-    pub const DEFAULT: Limits = Limits {
-        steps: MAX_STEPS,
-        bytes: MAX_RECORDING_BYTES,
-        seconds: MAX_SECONDS,
-    };
-
-    /// The limits `file` runs under: the file's `allow_long_run` or `allow_long` (the
-    /// command line's `--allow-long`) lift the step and time limits; its `max_steps`
-    /// replaces the step limit and lifts the time limit. The memory limit holds under
-    /// every override: past it the process could only abort.
-    pub fn for_file(file: &ExperimentFile, allow_long: bool) -> Limits {
-        if allow_long || file.allow_long_run {
-            return Limits {
-                steps: f64::INFINITY,
-                seconds: f64::INFINITY,
-                ..Limits::DEFAULT
-            };
-        }
-        match file.max_steps {
-            Some(n) => Limits {
-                steps: n as f64,
-                seconds: f64::INFINITY,
-                ..Limits::DEFAULT
-            },
-            None => Limits::DEFAULT,
-        }
     }
 }
 
@@ -499,8 +401,33 @@ impl TimeScales {
     }
 }
 
-/// Plate mode 1 of `device` on `nodes` by inverse iteration (O(N), the regime checks'
-/// mode; the studies' dense analysis agrees to 1e-7), None when it cannot be computed.
+/// What the gas studies' time scales start from (plate mode 1 on the study grid, the
+/// gas, the orifice length and the cavity volume of the device).
+pub struct GasStudy {
+    /// Plate mode 1 ([`plate_mode`]).
+    pub mode: Mode,
+    /// The device's gas.
+    pub air: Air,
+    /// Orifice length, m.
+    pub length: f64,
+    /// Cavity volume, m³.
+    pub volume: f64,
+}
+
+impl GasStudy {
+    /// The prelude of `device` on `file`'s plate grid, None when mode 1 cannot be computed.
+    pub fn of(file: &ExperimentFile, device: &Device) -> Option<GasStudy> {
+        Some(GasStudy {
+            mode: plate_mode(device, file.grid.diaphragm_nodes)?,
+            air: device.air,
+            length: device.orifice.length,
+            volume: device.cavity_volume(),
+        })
+    }
+}
+
+/// Plate mode 1 of `device` on `nodes` by subspace iteration (`model::modal`: O(N),
+/// the mode every study uses), None when it cannot be computed.
 pub fn plate_mode(device: &Device, nodes: usize) -> Option<Mode> {
     Plate::new(device.plate_spec(nodes))
         .ok()
@@ -526,91 +453,5 @@ pub fn golden_evaluations(width: f64, tol: f64) -> f64 {
         n.ceil().max(0.0) + 2.0
     } else {
         0.0
-    }
-}
-
-/// A count or size in messages: integers below 10⁵ as they are, else 2 significant
-/// digits in exponent form (`1.2e12`).
-pub fn number(x: f64) -> String {
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    if x == x.round() && x.abs() < 1e5 {
-        return format!("{x}");
-    }
-    if (1e-3..1e5).contains(&x.abs()) {
-        return crate::format::sig(x, 3);
-    }
-    let s = format!("{x:.1e}");
-    s.replace(".0e", "e")
-}
-
-/// Bytes in binary units.
-fn bytes(b: f64) -> String {
-    const UNITS: [&str; 6] = ["B", "KiB", "MiB", "GiB", "TiB", "PiB"];
-    let mut v = b;
-    let mut unit = 0;
-    while v >= 1024.0 && unit < UNITS.len() - 1 {
-        v /= 1024.0;
-        unit += 1;
-    }
-    if !v.is_finite() {
-        return format!("{b} B");
-    }
-    format!("{} {}", number((v * 10.0).round() / 10.0), UNITS[unit])
-}
-
-/// Seconds, with hours or days when long.
-fn duration(s: f64) -> String {
-    if s < 120.0 {
-        format!("{} s", number((s * 10.0).round() / 10.0))
-    } else if s < 2.0 * 3600.0 {
-        format!("{} min", number((s / 60.0).round()))
-    } else if s < 3.0 * 86400.0 {
-        format!("{} h", number((s / 3600.0).round()))
-    } else {
-        format!("{} days", number((s / 86400.0).round()))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_read_well_in_messages() {
-        assert_eq!(number(61.0), "61");
-        assert_eq!(number(1.2e12), "1.2e12");
-        assert_eq!(number(2.5), "2.50");
-        assert_eq!(bytes(3.0 * 1024.0 * 1024.0 * 1024.0), "3 GiB");
-        assert_eq!(duration(7200.0 * 3.0), "6 h");
-    }
-
-    #[test]
-    fn limits_refuse_what_is_over_and_name_the_drivers() {
-        let mut e = Estimate::default();
-        e.runs("sweep points", 10.0, 2e8, 1e-6);
-        e.driver("resonance.sweep_hz.points");
-        let why = e.refusal(&Limits::DEFAULT).expect("over");
-        assert!(
-            why.contains("needs ≈ 2e9 time steps (10 sweep points × 2e8 steps)"),
-            "{why}"
-        );
-        assert!(why.contains("driven by resonance.sweep_hz.points"), "{why}");
-        assert!(why.contains("max_steps = 2020000000"), "{why}");
-        let lifted = Limits {
-            steps: 3e9,
-            seconds: f64::INFINITY,
-            ..Limits::DEFAULT
-        };
-        assert!(e.refusal(&lifted).is_none());
-        let nan = Estimate {
-            steps: f64::NAN,
-            ..Estimate::default()
-        };
-        assert!(
-            nan.refusal(&Limits::DEFAULT).is_some(),
-            "NaN counts as over"
-        );
     }
 }

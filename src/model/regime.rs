@@ -4,7 +4,7 @@
 //! * the device's own checks ([`Device::warnings`]): Knudsen number (slip > 0.01,
 //!   transition > 0.1), orifice area vs cavity cap, l/R_o for fully developed flow;
 //! * the time step against the periods it must resolve: plate mode 1 (from the banded
-//!   inverse iteration, cheap on any grid), the Helmholtz period (Eq. 13) when the gas
+//!   subspace iteration, cheap on any grid), the Helmholtz period (Eq. 13) when the gas
 //!   is simulated, and the drive period of a sine;
 //! * linear plate theory: the centre deflection of a static solve at the drive
 //!   amplitude against the plate's thickness there, and for a sine drive the same

@@ -19,6 +19,7 @@ mod draw;
 mod legend;
 mod png;
 mod scale;
+mod series;
 
 pub use png::PNG_SIGNATURE;
 

@@ -123,6 +123,21 @@ pub enum UqError {
         /// Its allowed range.
         allowed: &'static str,
     },
+    /// A sample matrix whose size overflows or cannot be allocated.
+    #[error(
+        "{what}: {rows} rows × {columns} columns of f64 cannot be held in memory ({reason}); \
+         reduce the sample count or the number of parameters"
+    )]
+    TooLarge {
+        /// Which matrix.
+        what: &'static str,
+        /// Rows asked for.
+        rows: usize,
+        /// Columns asked for.
+        columns: usize,
+        /// Overflow of the element count or the allocator's refusal.
+        reason: String,
+    },
     /// Outputs that do not match the design they are said to come from.
     #[error("{what}: expected {expected} values, got {got}")]
     Length {

@@ -133,12 +133,16 @@ pub fn unit_samples(
     }
     let mut rng = Pcg64::seed_from_u64(seed);
     let values = match method {
-        SamplingMethod::MonteCarlo => (0..rows * columns).map(|_| rng.sample(Open01)).collect(),
+        SamplingMethod::MonteCarlo => {
+            let mut values = sample_buffer("unit samples", rows, columns)?;
+            values.extend((0..rows * columns).map(|_| rng.sample::<f64, _>(Open01)));
+            values
+        }
         SamplingMethod::Sobol => {
             check_sobol(rows, columns)?;
             // The Sobol seed is the 64-bit seed folded to the crate's 32 bits.
             let sobol_seed = (seed ^ (seed >> 32)) as u32;
-            let mut values = Vec::with_capacity(rows * columns);
+            let mut values = sample_buffer("unit samples", rows, columns)?;
             for i in 0..rows as u32 {
                 for j in 0..columns as u32 {
                     let coarse = f64::from(sobol_burley::sample(i, j, sobol_seed));
@@ -150,6 +154,25 @@ pub fn unit_samples(
         }
     };
     Ok(SampleMatrix { columns, values })
+}
+
+/// An empty buffer with room for `rows × columns` values: the product checked and the
+/// memory reserved fallibly, so a huge count is an error, not an abort.
+fn sample_buffer(what: &'static str, rows: usize, columns: usize) -> Result<Vec<f64>> {
+    let too_large = |reason: String| UqError::TooLarge {
+        what,
+        rows,
+        columns,
+        reason,
+    };
+    let len = rows
+        .checked_mul(columns)
+        .ok_or_else(|| too_large("the element count overflows".into()))?;
+    let mut values = Vec::new();
+    values
+        .try_reserve_exact(len)
+        .map_err(|e| too_large(e.to_string()))?;
+    Ok(values)
 }
 
 fn check_sobol(rows: usize, columns: usize) -> Result<()> {
@@ -196,8 +219,23 @@ impl SaltelliDesign {
             });
         }
         let (n, d) = (base_samples, dimension);
-        let ab = unit_samples(method, n, 2 * d, seed)?;
-        let mut values = Vec::with_capacity(n * d * (d + 2));
+        let too_large = |reason: &str| UqError::TooLarge {
+            what: "the Saltelli design",
+            rows: n,
+            columns: d,
+            reason: reason.into(),
+        };
+        let run_rows = d
+            .checked_add(2)
+            .and_then(|blocks| blocks.checked_mul(n))
+            .ok_or_else(|| too_large("N·(d + 2) rows overflow"))?;
+        let mut values = sample_buffer("the Saltelli design's runs", run_rows, d)?;
+        let ab = unit_samples(
+            method,
+            n,
+            d.checked_mul(2).ok_or_else(|| too_large("2d overflows"))?,
+            seed,
+        )?;
         values.extend(ab.iter_rows().flat_map(|r| r[..d].to_vec()));
         values.extend(ab.iter_rows().flat_map(|r| r[d..].to_vec()));
         for i in 0..d {
@@ -238,6 +276,20 @@ impl SaltelliDesign {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_sample_matrix_too_large_to_hold_is_an_error_not_an_abort() {
+        let e = unit_samples(SamplingMethod::MonteCarlo, usize::MAX / 2, 3, 1).unwrap_err();
+        let message = e.to_string();
+        assert!(matches!(e, UqError::TooLarge { .. }), "{message}");
+        assert!(message.contains("overflows"), "{message}");
+        // 2⁶¹ × 8 bytes passes the count but not the allocator (capacity overflow).
+        let e = unit_samples(SamplingMethod::MonteCarlo, 1 << 61, 1, 1).unwrap_err();
+        assert!(matches!(e, UqError::TooLarge { .. }), "{e}");
+        assert!(e.to_string().contains("reduce the sample count"), "{e}");
+        let e = SaltelliDesign::new(SamplingMethod::MonteCarlo, 1 << 40, 1 << 30, 1).unwrap_err();
+        assert!(matches!(e, UqError::TooLarge { .. }), "{e}");
+    }
 
     #[test]
     fn the_saltelli_blocks_share_columns_as_the_estimators_assume() {

@@ -4,9 +4,9 @@
 use crate::experiment::check::Checker;
 use serde::{Deserialize, Serialize};
 
-/// Largest plate grid a file may ask for: the studies' modal analysis is a dense
-/// symmetric eigen-solve, O(N³): 1.7 s at 1000 nodes, 50 s at 2000 (release, one
-/// core), and the paper uses 20-80 nodes.
+/// Largest plate grid a file may ask for: the paper uses 20-80 nodes, and the studies'
+/// linearised frequency responses are dense complex solves, O(N³) (0.28 s at 400
+/// nodes, ~4 s at 1000: `experiment::estimate::LINEAR_RESPONSE_NODE3_S`).
 pub const MAX_DIAPHRAGM_NODES: usize = 1000;
 
 /// Largest orifice grid: every coupled step solves it a few times in O(N); 10 000

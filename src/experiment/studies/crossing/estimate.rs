@@ -8,8 +8,7 @@
 
 use super::compute::CROSSING_REL_TOL;
 use crate::experiment::estimate::{
-    DENSE_MODES_NODE3_S, Estimate, TimeScales, golden_evaluations, plate_mode, step_seconds,
-    time_step,
+    Estimate, MODAL_NODE_S, TimeScales, golden_evaluations, plate_mode, step_seconds, time_step,
 };
 use crate::experiment::spec::{
     CrossingParameter, CrossingSpec, ExperimentFile, FrequencySpec, IncompressibleModel,
@@ -41,6 +40,10 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &CrossingSpec) -> 
         "grid.orifice_nodes",
         "grid.diaphragm_nodes",
     ]);
+    e.bounded_above(
+        "every periodic run is counted at crossing.max_cycles; a run stops once its cycles \
+         repeat to crossing.cycle_tolerance, most within a few cycles",
+    );
     let coupled = step_seconds(Environment::Coupled, g.diaphragm_nodes, g.orifice_nodes);
     let periodic_steps = spec.max_cycles as f64 / (frequency * dt);
     let stiff = spec
@@ -133,7 +136,7 @@ fn bisection_evaluations(spec: &CrossingSpec) -> f64 {
     }
 }
 
-/// The dense modal analyses of every resolved frequency and, for a deflection-peak
+/// The modal analyses of every resolved frequency and, for a deflection-peak
 /// drive, its golden-section search of vacuum responses.
 fn frequency_resolutions(
     e: &mut Estimate,
@@ -154,11 +157,7 @@ fn frequency_resolutions(
         }
     }
     let n = g.diaphragm_nodes as f64;
-    e.work(
-        "dense modal analyses",
-        resolutions,
-        DENSE_MODES_NODE3_S * n * n * n,
-    );
+    e.work("modal analyses", resolutions, MODAL_NODE_S * n);
     // As `resolve_frequency`: settle e^-12 of the plate's decay, 4 periods, Δt = T₁/spp.
     let decay = (mode.damping_ratio * 2.0 * PI * f_n).max(1e-3 * f_n);
     let (dt, _) = time_step(file, 1.0 / (f_n * g.steps_per_period as f64));

@@ -24,7 +24,7 @@ pub fn figures(f: &ExperimentFile, spec: &CrossingSpec, r: &CrossingResult) -> V
 
 /// Peak velocity against the swept size.
 fn velocities(f: &ExperimentFile, spec: &CrossingSpec, r: &CrossingResult) -> Figure {
-    let (param_label, param_id, _) = parameter_names(spec.parameter);
+    let (param_label, _, _) = parameter_names(spec.parameter);
     let xs: Vec<f64> = r.points.iter().map(|p| p.x_mm).collect();
     let mut panel = Panel::new(
         "",
@@ -58,7 +58,8 @@ fn velocities(f: &ExperimentFile, spec: &CrossingSpec, r: &CrossingResult) -> Fi
             format!("experiment (Crook et al.): {centre} ± {half} mm"),
         ));
     }
-    if let Some(p) = f.references.iter().find(|p| p.id.ends_with(param_id)) {
+    let headline_id = super::headline_id(f, spec);
+    if let Some(p) = f.references.iter().find(|p| p.id == headline_id) {
         panel = panel.with_marker(Marker::vline(
             p.paper,
             format!("paper's crossing: {} mm", p.paper),

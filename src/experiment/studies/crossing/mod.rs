@@ -27,11 +27,17 @@ mod report;
 
 pub use compute::{CrossingPoint, CrossingResult, DriveChange, SizeRangeWarning};
 
-use crate::experiment::spec::{CrossingParameter, CrossingSpec};
+use crate::experiment::spec::{CrossingParameter, CrossingSpec, ExperimentFile};
 
 super::study_kind! {
     /// The `crossing` kind.
     Crossing: CrossingSpec => CrossingResult, table crossing, warnings warnings
+}
+
+/// The headline crossing's quantity id (`fig3.optimal_orifice_radius_mm`): what the
+/// quantities publish and the one `[[reference]]` the figure marks as the paper's.
+fn headline_id(file: &ExperimentFile, spec: &CrossingSpec) -> String {
+    format!("{}.{}", file.id, parameter_names(spec.parameter).1)
 }
 
 /// How the swept parameter is named: axis label, headline result name, symbol.

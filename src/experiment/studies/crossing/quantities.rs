@@ -1,15 +1,18 @@
 //! The Figs. 3–4 headline numbers: the headline crossing, every crossing of every
 //! model, and the drive frequency.
 
-use super::{CrossingResult, parameter_names};
+use super::CrossingResult;
 use crate::experiment::spec::{CrossingSpec, ExperimentFile, IncompressibleModel};
 use crate::output::results::Quantity;
 
 /// The quantities.
 pub fn quantities(file: &ExperimentFile, spec: &CrossingSpec, r: &CrossingResult) -> Vec<Quantity> {
     let id = &file.id;
-    let (_, param_id, _) = parameter_names(spec.parameter);
-    let mut quantities = vec![Quantity::new(format!("{id}.{param_id}"), r.headline, "mm")];
+    let mut quantities = vec![Quantity::new(
+        super::headline_id(file, spec),
+        r.headline,
+        "mm",
+    )];
     for (m, cs) in &r.crossings {
         let tag = match m {
             IncompressibleModel::Vacuum => "vacuum",

@@ -8,8 +8,8 @@
 
 use super::compute::resonator;
 use crate::experiment::estimate::{
-    DENSE_MODES_NODE3_S, Estimate, LINEAR_RESPONSE_NODE3_S, TimeScales, golden_evaluations,
-    plate_mode, step_seconds, time_step,
+    Estimate, LINEAR_RESPONSE_NODE3_S, MODAL_NODE_S, TimeScales, golden_evaluations, plate_mode,
+    step_seconds, time_step,
 };
 use crate::experiment::spec::{ExperimentFile, FrequencyResponseSpec};
 use crate::model::actuator::Environment;
@@ -84,11 +84,7 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &FrequencyResponse
     let linear_s = LINEAR_RESPONSE_NODE3_S * nd * nd * nd;
     let fine_golden = 5.0 * golden_evaluations(2.0 * width / 8.0, 1e-3 * spec.peak_tolerance_hz);
     e.work("linearised responses", 3.0 * fine + fine_golden, linear_s);
-    e.work(
-        "dense modal analysis",
-        1.0,
-        DENSE_MODES_NODE3_S * nd * nd * nd,
-    );
+    e.work("modal analysis", 1.0, MODAL_NODE_S * nd);
     // As the progress the study reports: 9 per sweep point, the refinements, 6 more.
     let evaluations = ((0.3 * f_n / spec.peak_tolerance_hz).ln() / 0.48).ceil() + 2.0;
     e.set_progress(9.0 * n + 2.0 * evaluations.max(0.0) + 6.0);

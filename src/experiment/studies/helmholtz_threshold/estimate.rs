@@ -6,7 +6,7 @@
 
 use super::compute::{Plan, Setting, criteria};
 use crate::experiment::estimate::{
-    DENSE_MODES_NODE3_S, Estimate, TimeScales, plate_mode, step_seconds, time_step,
+    Estimate, GasStudy, MODAL_NODE_S, TimeScales, step_seconds, time_step,
 };
 use crate::experiment::spec::{ExperimentFile, HelmholtzThresholdSpec};
 use crate::model::actuator::Environment;
@@ -17,11 +17,15 @@ use crate::theory;
 pub fn estimate(file: &ExperimentFile, device: &Device, spec: &HelmholtzThresholdSpec) -> Estimate {
     let mut e = Estimate::default();
     let g = &file.grid;
-    let Some(mode) = plate_mode(device, g.diaphragm_nodes) else {
+    let Some(GasStudy {
+        mode,
+        air,
+        length: l,
+        volume,
+    }) = GasStudy::of(file, device)
+    else {
         return e;
     };
-    let air = device.air;
-    let (l, volume) = (device.orifice.length, device.cavity_volume());
     let Some(t_h20) = theory::helmholtz_threshold_radius(&air, l, volume)
         .and_then(|r| theory::helmholtz_frequency_hz(&air, r, l, volume))
         .ok()
@@ -81,8 +85,12 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &HelmholtzThreshol
         }
     }
     let n = g.diaphragm_nodes as f64;
-    e.work("dense modal analysis", 1.0, DENSE_MODES_NODE3_S * n * n * n);
+    e.work("modal analysis", 1.0, MODAL_NODE_S * n);
     e.set_progress(plan.jobs.len() as f64 + plan.tasks.len() as f64 * (per_bisection + 1.0));
+    e.bounded_above(
+        "every bisection run is counted at its full duration; a run that sees the \
+         criterion decided stops there",
+    );
     e
 }
 

@@ -6,8 +6,8 @@
 
 use super::compute::{Variant, variants};
 use crate::experiment::estimate::{
-    DENSE_MODES_NODE3_S, Estimate, TimeScales, golden_evaluations, number, plate_mode,
-    step_seconds, time_step,
+    Estimate, MODAL_NODE_S, TimeScales, golden_evaluations, number, plate_mode, step_seconds,
+    time_step,
 };
 use crate::experiment::load::build_device;
 use crate::experiment::spec::{ExperimentFile, OptimumScalingSpec};
@@ -54,11 +54,7 @@ pub fn estimate(file: &ExperimentFile, _device: &Device, spec: &OptimumScalingSp
     }
     let n = g.diaphragm_nodes as f64;
     let analyses = (variants.len() + 1) as f64 * spec.g_um.len() as f64;
-    e.work(
-        "dense modal analyses",
-        analyses,
-        DENSE_MODES_NODE3_S * n * n * n,
-    );
+    e.work("modal analyses", analyses, MODAL_NODE_S * n);
     e.set_progress((variants.len() * spec.g_um.len()) as f64);
     e
 }

@@ -2,7 +2,7 @@
 //! paper's optima, and the two ridges of the 2-D objective that cross at the joint
 //! optimum.
 
-use super::{MM, UM};
+use super::{MM, PAPER_OPTIMUM as PAPER, UM};
 use super::{PztSizingResult, constraint_name, metric_name};
 use crate::experiment::spec::{
     DeflectionMetric, DriveConstraint, ExperimentFile, PztSizingSpec, SizingSearch,
@@ -122,7 +122,15 @@ fn thickness_panel(spec: &PztSizingSpec, r: &PztSizingResult) -> Panel {
         ),
         "PZT thickness t_p (µm)",
         curves,
-        Marker::vband_around(126.0, 0.5, "paper optimum 126 ± 0.5 µm").with_color(4),
+        Marker::vband_around(
+            PAPER.thickness_um,
+            PAPER.thickness_half_um,
+            format!(
+                "paper optimum {} ± {} µm",
+                PAPER.thickness_um, PAPER.thickness_half_um
+            ),
+        )
+        .with_color(4),
         (t_um, r.headline.thickness / UM, headline_label(spec, r)),
         "µm",
     )
@@ -162,7 +170,15 @@ fn radius_panel(spec: &PztSizingSpec, r: &PztSizingResult) -> Panel {
         "b) vs PZT radius".to_string(),
         "PZT radius R_p (mm)",
         curves,
-        Marker::vband_around(10.9, 0.5, "paper optimum 10.9 ± 0.5 mm").with_color(4),
+        Marker::vband_around(
+            PAPER.radius_mm,
+            PAPER.radius_half_mm,
+            format!(
+                "paper optimum {} ± {} mm",
+                PAPER.radius_mm, PAPER.radius_half_mm
+            ),
+        )
+        .with_color(4),
         (r_mm, r.headline.radius / MM, headline_label(spec, r)),
         "mm",
     )
@@ -229,7 +245,17 @@ fn ridges(f: &ExperimentFile, spec: &PztSizingSpec, r: &PztSizingResult) -> Figu
         )
         .with_color(2),
     )
-    .with_marker(Marker::point(126.0, 10.9, "paper optimum (126 µm, 10.9 mm)").with_color(4))
+    .with_marker(
+        Marker::point(
+            PAPER.thickness_um,
+            PAPER.radius_mm,
+            format!(
+                "paper optimum ({} µm, {} mm)",
+                PAPER.thickness_um, PAPER.radius_mm
+            ),
+        )
+        .with_color(4),
+    )
     .with_marker(
         Marker::point(
             t_um,

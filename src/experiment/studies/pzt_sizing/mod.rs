@@ -27,6 +27,28 @@
 //!   shape is fixed by the slope at R_p alone, so w(0) and ∫w dA are both proportional to
 //!   that slope and their best t_p coincide (the report gives the discrete difference).
 
+/// The paper's optimum PZT for Crook's diaphragm (Lockerby & Carpenter, "Model
+/// Validation": "t_p = 126 ± .5 µm", "R_p = 10.9 ± 0.5 mm"), the one place the figures
+/// and the report take it from.
+pub struct PaperOptimum {
+    /// Optimum PZT thickness, µm.
+    pub thickness_um: f64,
+    /// Its stated ± half-width, µm.
+    pub thickness_half_um: f64,
+    /// Optimum PZT radius, mm.
+    pub radius_mm: f64,
+    /// Its stated ± half-width, mm.
+    pub radius_half_mm: f64,
+}
+
+/// [`PaperOptimum`]'s values.
+pub const PAPER_OPTIMUM: PaperOptimum = PaperOptimum {
+    thickness_um: 126.0,
+    thickness_half_um: 0.5,
+    radius_mm: 10.9,
+    radius_half_mm: 0.5,
+};
+
 mod compute;
 mod estimate;
 mod figures;

@@ -3,7 +3,7 @@
 
 use super::compute::{CONSTRAINTS, METRICS};
 use super::{Located, PztSizingResult, SensitivityCase, Variant, constraint_name, metric_name};
-use super::{MM, UM};
+use super::{MM, PAPER_OPTIMUM as PAPER, UM};
 use crate::experiment::spec::{
     DeflectionMetric, DriveConstraint, ExperimentFile, PztSizingSpec, SizingSearch,
 };
@@ -220,19 +220,22 @@ fn headline(spec: &PztSizingSpec, res: &PztSizingResult, r: &mut String) {
 fn against_the_paper(res: &PztSizingResult, r: &mut String) {
     let (t_um, r_mm) = (res.actual.0 / UM, res.actual.1 / MM);
     let (variants, headline) = (&res.variants, &res.headline);
-    let dt = headline.thickness / UM - 126.0;
-    let dr = headline.radius / MM - 10.9;
+    let (paper_t, paper_r) = (PAPER.thickness_um, PAPER.radius_mm);
+    let (half_t, half_r) = (PAPER.thickness_half_um, PAPER.radius_half_mm);
+    let dt = headline.thickness / UM - paper_t;
+    let dr = headline.radius / MM - paper_r;
     let verdict = |d: f64, tol: f64| if d.abs() <= tol { "within" } else { "outside" };
     let _ = write!(
         r,
-        "**Against the paper** (126 ± 0.5 µm, 10.9 ± 0.5 mm): the radius is {} mm from 10.9 mm ({} the \
-         paper's ± 0.5 mm); the thickness is {} µm ({:+.1} %) from 126 µm ({} the paper's ± 0.5 µm, which looks \
-         like the resolution of the paper's search rather than a modelling uncertainty). ",
+        "**Against the paper** ({paper_t} ± {half_t} µm, {paper_r} ± {half_r} mm): the radius is {} mm \
+         from {paper_r} mm ({} the paper's ± {half_r} mm); the thickness is {} µm ({:+.1} %) from \
+         {paper_t} µm ({} the paper's ± {half_t} µm, which looks like the resolution of the paper's \
+         search rather than a modelling uncertainty). ",
         signed(dr, 3),
-        verdict(dr, 0.5),
+        verdict(dr, half_r),
         signed(dt, 3),
-        100.0 * dt / 126.0,
-        verdict(dt, 0.5),
+        100.0 * dt / paper_t,
+        verdict(dt, half_t),
     );
     let fixed_field: Vec<&Variant> = variants
         .iter()
@@ -251,8 +254,8 @@ fn against_the_paper(res: &PztSizingResult, r: &mut String) {
             .filter(|v| v.search != skip)
             .min_by(|a, b| (size(a) - paper).abs().total_cmp(&(size(b) - paper).abs()))
     };
-    let closest_t = closest(Search::RadiusOnly, |v| v.thickness / UM, 126.0);
-    let closest_r = closest(Search::ThicknessOnly, |v| v.radius / MM, 10.9);
+    let closest_t = closest(Search::RadiusOnly, |v| v.thickness / UM, paper_t);
+    let closest_r = closest(Search::ThicknessOnly, |v| v.radius / MM, paper_r);
     if let (Some(ct), Some(cr)) = (closest_t, closest_r) {
         let _ = writeln!(
             r,

@@ -3,7 +3,7 @@
 //! modal analysis; Δt against the plate's mode 1 and the fastest swept drive.
 
 use crate::experiment::estimate::{
-    DENSE_MODES_NODE3_S, Estimate, TimeScales, plate_mode, step_seconds, time_step,
+    Estimate, MODAL_NODE_S, TimeScales, plate_mode, step_seconds, time_step,
 };
 use crate::experiment::spec::{ExperimentFile, ResonanceSpec};
 use crate::model::actuator::Environment;
@@ -61,7 +61,7 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &ResonanceSpec) ->
     );
     e.runs("ring-down", 1.0, 5.5 / f_n / dt, step_s);
     let n = g.diaphragm_nodes as f64;
-    e.work("dense modal analysis", 1.0, DENSE_MODES_NODE3_S * n * n * n);
+    e.work("modal analysis", 1.0, MODAL_NODE_S * n);
     e.set_progress(freqs.len() as f64 + refinements + 1.0);
     e
 }

@@ -6,8 +6,7 @@
 
 use super::stream::{RISE_CANDIDATE_BYTES, RISE_CAP};
 use crate::experiment::estimate::{
-    DENSE_MODES_NODE3_S, Estimate, SAMPLE_BYTES, TimeScales, number, plate_mode, step_seconds,
-    time_step,
+    Estimate, GasStudy, MODAL_NODE_S, SAMPLE_BYTES, TimeScales, number, step_seconds, time_step,
 };
 use crate::experiment::spec::{ExperimentFile, StepResponseSpec};
 use crate::model::actuator::Environment;
@@ -18,11 +17,15 @@ use crate::theory;
 pub fn estimate(file: &ExperimentFile, device: &Device, spec: &StepResponseSpec) -> Estimate {
     let mut e = Estimate::default();
     let g = &file.grid;
-    let Some(mode) = plate_mode(device, g.diaphragm_nodes) else {
+    let Some(GasStudy {
+        mode,
+        air,
+        length: l,
+        volume,
+    }) = GasStudy::of(file, device)
+    else {
         return e;
     };
-    let air = device.air;
-    let (l, volume) = (device.orifice.length, device.cavity_volume());
     let mut scales = TimeScales::of_plate(&mode);
     // As `compute`: Δt from the shortest of the plate's and the radii's Helmholtz
     // periods, the duration from the longest puff time constant or Helmholtz periods.
@@ -76,7 +79,7 @@ pub fn estimate(file: &ExperimentFile, device: &Device, spec: &StepResponseSpec)
         RISE_CANDIDATE_BYTES,
     );
     let n = g.diaphragm_nodes as f64;
-    e.work("dense modal analysis", 1.0, DENSE_MODES_NODE3_S * n * n * n);
+    e.work("modal analysis", 1.0, MODAL_NODE_S * n);
     e.set_progress(radii);
     e
 }

@@ -18,16 +18,13 @@
 
 use crate::analysis::device_metrics::StepRun;
 use crate::experiment::estimate::{
-    Estimate, STATIC_SOLVE_NODE_S, TimeScales, plate_mode, step_seconds, time_step,
+    Estimate, MODAL_NODE_S, TimeScales, plate_mode, step_seconds, time_step,
 };
 use crate::experiment::spec::{ExperimentFile, ToleranceSpec};
 use crate::model::actuator::Environment;
 use crate::model::device::Device;
 use crate::theory;
 
-/// Inverse iterations of a mode-1 analysis (`model::modal::fundamental_mode` contracts
-/// by (ω₁/ω₂)² ≈ 1/15 per iteration: 12 reach 10⁻¹⁴).
-const MODE_ITERATIONS: f64 = 12.0;
 /// Bytes of one device's record: its d inputs and about ten metrics (f64 each).
 fn record_bytes(parameters: usize) -> f64 {
     8.0 * (parameters as f64 + 10.0)
@@ -109,9 +106,9 @@ fn counts(file: &ExperimentFile, spec: &ToleranceSpec, run: Option<&StepRun>) ->
     let total = devices + 1.0;
     let n = file.grid.diaphragm_nodes as f64;
     e.work(
-        "mode-1 analyses (inverse iteration)",
+        "mode-1 analyses (subspace iteration)",
         total,
-        MODE_ITERATIONS * STATIC_SOLVE_NODE_S * n,
+        MODAL_NODE_S * n,
     );
     if spec.simulates() {
         let steps = run.map_or(0.0, |r| (r.duration / r.dt).round().max(1.0));
