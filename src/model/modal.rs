@@ -2,14 +2,16 @@
 //! critical damping of the fundamental mode.
 //!
 //! The lumped mass matrix M is diagonal and the stiffness K pentadiagonal, and every
-//! study wants only the lowest few modes, so they are found by subspace iteration on
-//! the banded LDLᵀ factor of K (Bathe's form: Y = K⁻¹ M X, then Rayleigh–Ritz on span Y
-//! with K̃ = Yᵀ M X and M̃ = Yᵀ M Y): O(N) per vector and iteration, about a millisecond
-//! at the 1000-node maximum where the dense O(N³) eigen-decomposition it replaces took
-//! ~2 s and could not be interrupted. It is also more accurate: the dense symmetric
-//! solver resolves λ₁ only to ~ε·λ_max (λ_max/λ₁ ~ N⁴), the Ritz values carry no
-//! product with K and so no such cancellation. The test module keeps the dense solver
-//! as the reference the iteration is checked against.
+//! study wants only the lowest few modes. Mode 1 alone ([`fundamental_mode`]) is found
+//! by inverse iteration on the banded LDLᵀ factor of K; several modes by the dense
+//! symmetric eigen-decomposition of M^{-½} K M^{-½} up to [`DENSE_MAX_NODES`] (where it
+//! is ≤ 65 ms and the shipped numbers were computed with it), and above that by
+//! subspace iteration on the banded factor ([`lowest_modes`], Bathe's form: Y = K⁻¹ M X,
+//! then Rayleigh–Ritz on span Y with K̃ = Yᵀ M X and M̃ = Yᵀ M Y): O(N) per vector and
+//! iteration, ~6 ms at the 1000-node maximum where the dense solve took ~2 s and could
+//! not be interrupted. It is also more accurate there: the dense solver resolves λ₁ only
+//! to ~ε·λ_max (λ_max/λ₁ ~ N⁴), the Ritz values carry no product with K and so no such
+//! cancellation. The tests check the iteration against the dense solver.
 //!
 //! The structural damping of Eq. 1 is d·ẇ per unit area, so the modal damping of mode j
 //! is c_j = d·φ_jᵀ A φ_j (A the nodal areas); the mode is critically damped when
@@ -69,17 +71,105 @@ pub const SHAPE_TOLERANCE: f64 = 1e-11;
 /// λ_j ∝ β_j⁴ with β_j ≈ π(j + 0.02)), so ~20 iterations suffice; 200 is a wide margin.
 const MAX_ITERATIONS: usize = 200;
 
-/// The fundamental mode alone ([`lowest_modes`] with one wanted mode).
+/// Largest grid analysed densely. Up to here the dense symmetric eigen-decomposition
+/// costs ≤ 65 ms (measured at 200 nodes, `experiment::estimate` docs) and every shipped
+/// file (20–100 nodes) keeps its numbers bit for bit; a degenerate extreme of the Pareto
+/// front (`design_pareto`) moves with the last bits of f₁. Above it, [`lowest_modes`]:
+/// ~6 ms at 1000 nodes where the dense solve took ~2 s, un-interruptible.
+pub const DENSE_MAX_NODES: usize = 200;
+/// Cap of [`fundamental_mode`]'s iterations (it stops earlier at its fixed point).
+const INVERSE_ITERATIONS: usize = 500;
+
+/// The fundamental mode alone, by inverse iteration on K φ = ω² M φ with the plate's
+/// banded factorisation: O(N) per iteration, so it serves any grid. Mode 1 is positive
+/// everywhere, so a uniform start is never orthogonal to it, and the iteration contracts
+/// by (ω₁/ω₂)² ≈ 1/15 per step. It stops when an iteration leaves the normalised vector
+/// unchanged to the last bit — its floating-point fixed point, after which every further
+/// iteration is the same, so the result is that of any longer run; where the last bits
+/// cycle instead — on every grid tested, 8, 20 and 100 nodes — it runs to the cap as
+/// before. The former test, 1e-14 on the Rayleigh quotient xᵀKx/xᵀMx, stays beside it:
+/// it sits below that quotient's ε·λ_max/λ₁ cancellation noise, so on most grids it is
+/// never met, but dropping it changes the last digits of studies where it is.
 pub fn fundamental_mode(plate: &Plate) -> Result<Mode> {
-    Ok(lowest_modes(plate, 1)?.swap_remove(0))
+    Ok(inverse_iteration(plate)?.0)
 }
 
-/// Computes the `count` lowest modes of `plate` (at least 1, at most the unknowns).
+/// [`fundamental_mode`] and its iteration count.
+fn inverse_iteration(plate: &Plate) -> Result<(Mode, usize)> {
+    let n = plate.n_free();
+    let k = plate.stiffness();
+    let ldl = k.factor()?;
+    let m = plate.mass();
+    let mut x = vec![1.0; n];
+    let mut kx = vec![0.0; n];
+    let mut lambda = f64::NAN;
+    let mut iterations = 0;
+    while iterations < INVERSE_ITERATIONS {
+        iterations += 1;
+        let mut y: Vec<f64> = x.iter().zip(m).map(|(x, m)| x * m).collect();
+        ldl.solve_in_place(&mut y);
+        let norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(ModelError::Singular(
+                "inverse iteration for plate mode 1 broke down".into(),
+            ));
+        }
+        let next: Vec<f64> = y.into_iter().map(|v| v / norm).collect();
+        let fixed = next == x;
+        x = next;
+        k.mul_into(&x, &mut kx);
+        let xkx: f64 = x.iter().zip(&kx).map(|(a, b)| a * b).sum();
+        let xmx: f64 = x.iter().zip(m).map(|(a, m)| a * a * m).sum();
+        let quotient = xkx / xmx;
+        // The former stop, kept so every shipped number stays bit for bit: some devices
+        // meet it (the 25 mm stainless plate, the flight designs), most never do.
+        let settled = (quotient - lambda).abs() <= 1e-14 * quotient.abs();
+        lambda = quotient;
+        if fixed || settled {
+            break;
+        }
+    }
+    Ok((mode_from(plate, lambda, unit_peak(&x))?, iterations))
+}
+
+/// Computes the `count` lowest modes of `plate` (at least 1, at most the unknowns):
+/// densely up to [`DENSE_MAX_NODES`] free nodes, by [`lowest_modes`] above.
 pub fn modal_analysis(plate: &Plate, count: usize) -> Result<ModalAnalysis> {
+    let n = plate.n_free();
+    let modes = if n <= DENSE_MAX_NODES && (1..=n).contains(&count) {
+        dense_modes(plate, count)
+            .into_iter()
+            .map(|(lambda, shape)| mode_from(plate, lambda, shape))
+            .collect::<Result<_>>()?
+    } else {
+        lowest_modes(plate, count)?
+    };
     Ok(ModalAnalysis {
         radii: plate.grid().nodes.clone(),
-        modes: lowest_modes(plate, count)?,
+        modes,
     })
+}
+
+/// The dense analysis: M^{-½} K M^{-½} ψ = ω² ψ by nalgebra's symmetric
+/// eigen-decomposition, O(N³); the `count` lowest eigenvalues and unit-peak shapes.
+fn dense_modes(plate: &Plate, count: usize) -> Vec<(f64, Vec<f64>)> {
+    let n = plate.n_free();
+    let k = plate.stiffness();
+    let inv_sqrt_m: Vec<f64> = plate.mass().iter().map(|x| 1.0 / x.sqrt()).collect();
+    let s = DMatrix::from_fn(n, n, |i, j| k.get(i, j) * inv_sqrt_m[i] * inv_sqrt_m[j]);
+    let eig = SymmetricEigen::new(s);
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+    order
+        .into_iter()
+        .take(count)
+        .map(|j| {
+            let x: Vec<f64> = (0..n)
+                .map(|i| eig.eigenvectors[(i, j)] * inv_sqrt_m[i])
+                .collect();
+            (eig.eigenvalues[j], unit_peak(&x))
+        })
+        .collect()
 }
 
 /// The `count` lowest modes of K φ = ω² M φ by subspace iteration with the plate's
@@ -240,28 +330,6 @@ mod tests {
     use super::*;
     use crate::model::device::Device;
 
-    /// The former dense analysis (M^{-½} K M^{-½} ψ = ω² ψ by nalgebra's symmetric
-    /// eigen-decomposition), kept as the reference: eigenvalues and unit-peak shapes.
-    fn dense_modes(plate: &Plate, count: usize) -> Vec<(f64, Vec<f64>)> {
-        let n = plate.n_free();
-        let k = plate.stiffness();
-        let inv_sqrt_m: Vec<f64> = plate.mass().iter().map(|x| 1.0 / x.sqrt()).collect();
-        let s = DMatrix::from_fn(n, n, |i, j| k.get(i, j) * inv_sqrt_m[i] * inv_sqrt_m[j]);
-        let eig = SymmetricEigen::new(s);
-        let mut order: Vec<usize> = (0..n).collect();
-        order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
-        order
-            .into_iter()
-            .take(count)
-            .map(|j| {
-                let x: Vec<f64> = (0..n)
-                    .map(|i| eig.eigenvectors[(i, j)] * inv_sqrt_m[i])
-                    .collect();
-                (eig.eigenvalues[j], unit_peak(&x))
-            })
-            .collect()
-    }
-
     fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
         a.iter()
             .zip(b)
@@ -283,7 +351,8 @@ mod tests {
     fn subspace_iteration_matches_the_dense_analysis() {
         for (nodes, f_tol, shape_tol) in [(8, 1e-12, 1e-10), (20, 1e-11, 1e-9), (100, 1e-8, 1e-6)] {
             let plate = crook_plate(nodes);
-            let modes = modal_analysis(&plate, 3).expect("modes").modes;
+            let modes = lowest_modes(&plate, 3).expect("modes");
+            assert_eq!(modal_analysis(&plate, 3).expect("dense").modes.len(), 3);
             for (mode, (lambda, shape)) in modes.iter().zip(dense_modes(&plate, 3)) {
                 let f_dense = lambda.sqrt() / (2.0 * PI);
                 let rel = (mode.frequency_hz - f_dense).abs() / f_dense;
@@ -294,13 +363,20 @@ mod tests {
                     "{nodes} nodes: shape differs by {shape_err:e}"
                 );
             }
-            let alone = fundamental_mode(&plate).expect("mode 1");
+            let (alone, iterations) = inverse_iteration(&plate).expect("mode 1");
             let rel = (alone.frequency_hz - modes[0].frequency_hz).abs() / alone.frequency_hz;
+            // The Rayleigh quotient's cancellation noise, ε·λ_max/λ₁ (module docs).
             assert!(
-                rel < 1e-14,
-                "{nodes} nodes: mode 1 alone differs by {rel:e}"
+                rel < 1e-9,
+                "{nodes} nodes: inverse iteration differs by {rel:e}"
             );
-            assert!(largest_difference(&alone.shape, &modes[0].shape) < SHAPE_TOLERANCE);
+            assert!(largest_difference(&alone.shape, &modes[0].shape) < 1e-9);
+            // At its fixed point or, where the last bits cycle, at the cap.
+            assert!(
+                iterations <= INVERSE_ITERATIONS,
+                "{nodes} nodes: {iterations}"
+            );
+            eprintln!("{nodes} nodes: inverse iteration stops after {iterations}");
         }
     }
 
