@@ -173,5 +173,9 @@ fn a_jet_whose_kinetic_energy_the_model_does_not_charge_is_flagged() {
         .filter(|w| w.contains("[jet_energy_unpaid]"))
         .collect();
     assert_eq!(flagged.len(), 1, "{:?}", out.warnings);
-    assert!(flagged[0].contains(&format!("{:.3} ×", jet / gas)), "{}", flagged[0]);
+    assert!(
+        flagged[0].contains(&format!("{:.3} ×", jet / gas)),
+        "{}",
+        flagged[0]
+    );
 }

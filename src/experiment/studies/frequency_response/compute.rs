@@ -480,7 +480,14 @@ impl Runs<'_> {
     ) -> Result<(Vec<LinearPoint>, LinearPeaks), StudyError> {
         let ctx = self.ctx;
         let (device, nodes, amplitude) = (&self.device, self.grid.diaphragm_nodes, self.amplitude);
-        let lin = |hz: f64, c: Coupling| linear_response(device, nodes, amplitude, hz, c);
+        // Each solve is dense (≈ 3 ms at 80 nodes, seconds at 1000): the stop request is
+        // read before every one, so a cancel waits for one solve at most.
+        let lin = |hz: f64, c: Coupling| {
+            if ctx.cancelled() {
+                return Err(ModelError::Cancelled { time: 0.0 });
+            }
+            linear_response(device, nodes, amplitude, hz, c)
+        };
         let at = |hz: f64| -> Result<LinearPoint, ModelError> {
             let (coupled, oneway) = (lin(hz, Coupling::Coupled)?, lin(hz, Coupling::OneWay)?);
             Ok(LinearPoint {

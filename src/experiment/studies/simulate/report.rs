@@ -13,7 +13,13 @@ use std::fmt::Write;
 /// (Eq. 11 has no exit loss, so the model does not charge the jet for it: the overall
 /// efficiency is then no bound on a real device's, and above 1 it is plainly unphysical).
 pub fn warnings(r: &SimulateResult) -> Vec<String> {
-    let Some(b) = r.run.period_energy.last().map(|p| p.budget).or(r.run.energy) else {
+    let Some(b) = r
+        .run
+        .period_energy
+        .last()
+        .map(|p| p.budget)
+        .or(r.run.energy)
+    else {
         return vec![];
     };
     if !(b.jet_kinetic_out > b.gas_work && b.gas_work > 0.0) {
