@@ -215,7 +215,15 @@ fn jet_response_peaks_sit_where_the_coupled_oscillators_put_them() {
     s.periods = 4;
     s.peak_tolerance_hz = 2.0;
     let out = run_study(&exp);
-    assert!(out.warnings.is_empty(), "{:?}", out.warnings);
+    // The Crook cavity's thermal regime is the only warning (the paper's isothermal
+    // assumption, flagged for every study of this device).
+    assert!(
+        out.warnings
+            .iter()
+            .all(|w| w.ends_with("[cavity_not_isothermal]")),
+        "{:?}",
+        out.warnings
+    );
     let jet = quantity_value(&out, "jet_response.jet_peak_hz");
     let dia = quantity_value(&out, "jet_response.diaphragm_peak_hz");
     let f_n = quantity_value(&out, "jet_response.plate_eigenfrequency_hz");
