@@ -261,3 +261,39 @@ fn committed_mean_includes_the_slip_wall() {
     .unwrap_err();
     assert!(e.to_string().contains("orifice_slip.accommodation"), "{e}");
 }
+
+/// The slip branch of the frequency-domain model (Robin-wall Womersley admittance)
+/// against the time-domain actuator with the slip orifice: on a g = 1 µm pressure-jump
+/// device at a small drive, slip raises the jet by the same factor in both.
+#[test]
+fn the_linear_response_with_slip_matches_the_time_domain() {
+    use microjet::analysis::frequency_response::{ResponseSettings, steady_response};
+    use microjet::analysis::linear_response::{Coupling, linear_response};
+    use microjet::model::actuator::SimulationConfig;
+    use microjet::model::device::Device;
+    let nodes = 20;
+    let plain = Device::pressure_jump(1e-6, 5.8e-6, 1.0, nodes).unwrap();
+    let mut slip = plain.clone();
+    slip.orifice_slip = Some(MaxwellSlip { accommodation: 0.5 });
+    let v = 0.01 * plain.reference_voltage();
+    let f_hz = 300e3;
+    let mut cfg = SimulationConfig::new(1.0 / (400.0 * f_hz));
+    cfg.diaphragm_nodes = nodes;
+    let settle = ResponseSettings {
+        settle_time: 40.0 / f_hz,
+        periods: 4,
+    };
+    let jet = |d: &Device| {
+        let td = steady_response(d, cfg, v, f_hz, settle, &|| false).unwrap();
+        let fd = linear_response(d, nodes, v, f_hz, Coupling::Coupled).unwrap();
+        (td.jet_velocity, fd.jet_velocity)
+    };
+    let ((td0, fd0), (td1, fd1)) = (jet(&plain), jet(&slip));
+    let (gain_td, gain_fd) = (td1 / td0, fd1 / fd0);
+    println!("slip gain: time domain {gain_td:.5}, linear {gain_fd:.5} (jets {td0:e}, {fd0:e})");
+    assert!(gain_fd > 1.02, "slip must matter here: {gain_fd}");
+    assert!(
+        (gain_td / gain_fd - 1.0).abs() < 0.01 * (gain_fd - 1.0),
+        "{gain_td} vs {gain_fd}"
+    );
+}
