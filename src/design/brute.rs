@@ -67,7 +67,7 @@ pub fn brute_force(
     brute_force_cancellable(problem, settings, &|| false)
 }
 
-/// [`brute_force`], reading `stop` every [`POLL_POINTS`] grid points: when it says
+/// [`brute_force`], reading `stop` every `POLL_POINTS` grid points: when it says
 /// true the search ends with [`DesignError::Cancelled`].
 pub fn brute_force_cancellable(
     problem: &DesignProblem,

@@ -13,9 +13,9 @@ use crate::error::{ModelError, Result};
 pub struct SymPenta {
     /// Main diagonal, length n.
     pub diag: Vec<f64>,
-    /// First super-diagonal: `upper1[i]` = A[i][i+1], length n (last entry unused).
+    /// First super-diagonal: `upper1[i]` = A\[i\]\[i+1\], length n (last entry unused).
     pub upper1: Vec<f64>,
-    /// Second super-diagonal: `upper2[i]` = A[i][i+2], length n (last two unused).
+    /// Second super-diagonal: `upper2[i]` = A\[i\]\[i+2\], length n (last two unused).
     pub upper2: Vec<f64>,
 }
 
@@ -39,7 +39,7 @@ impl SymPenta {
         self.diag.is_empty()
     }
 
-    /// Adds `value` to A[i][j] (and, by symmetry, A[j][i]); |i − j| must be ≤ 2.
+    /// Adds `value` to A\[i\]\[j\] (and, by symmetry, A\[j\]\[i\]); |i − j| must be ≤ 2.
     /// Off-diagonal entries are stored once, so a symmetric assembly adds each
     /// off-diagonal pair exactly once with i < j.
     pub fn add(&mut self, i: usize, j: usize, value: f64) {
@@ -52,7 +52,7 @@ impl SymPenta {
         }
     }
 
-    /// Entry A[i][j] (zero outside the band).
+    /// Entry A\[i\]\[j\] (zero outside the band).
     pub fn get(&self, i: usize, j: usize) -> f64 {
         let (lo, hi) = if i <= j { (i, j) } else { (j, i) };
         match hi - lo {
@@ -142,12 +142,12 @@ pub struct LdlPenta {
 }
 
 impl LdlPenta {
-    /// L[i][i−1] of each row (zero for row 0).
+    /// L\[i\]\[i−1\] of each row (zero for row 0).
     pub fn l1(&self) -> &[f64] {
         &self.l1
     }
 
-    /// L[i][i−2] of each row (zero for rows 0 and 1).
+    /// L\[i\]\[i−2\] of each row (zero for rows 0 and 1).
     pub fn l2(&self) -> &[f64] {
         &self.l2
     }

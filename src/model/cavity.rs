@@ -309,7 +309,7 @@ impl PressureBalance {
     /// Crook and g = 1 µm devices, the true error (the next linearisation's change) was
     /// 0.2–0.3 of this estimate, and quadratic in y as it should be.
     ///
-    /// A polytropic law is linearised too, ρ(x) ≈ ρ₀ + ρ₀′y ([`PressureBalance::solve_polytropic`]).
+    /// A polytropic law is linearised too, ρ(x) ≈ ρ₀ + ρ₀′y (`PressureBalance::solve_polytropic`).
     #[inline(always)]
     pub fn solve(&self, law: &GasLaw) -> BalancedStep {
         if !law.is_isothermal() {

@@ -1,5 +1,5 @@
 //! A representative simulation of a study's device and drive, watched step by step
-//! through the core's [`Observer`] and decimated: the time histories (Ū, P_c, centre and
+//! through the core's [`Observer`](crate::model::actuator::Observer) and decimated: the time histories (Ū, P_c, centre and
 //! mean deflection, voltage) and the evolving profiles w(r) and u₁(r).
 //!
 //! A study's figures hold what it measured (peaks, sweeps), not how the actuator moved

@@ -7,9 +7,9 @@
 //! for computer models", ISUMA '90; analytic variances in Homma & Saltelli 1996, Reliab. Eng.
 //! Syst. Saf. 52, 1–17, and Saltelli et al., *Global Sensitivity Analysis: The Primer*, Wiley
 //! 2008). Derived here from the ANOVA decomposition: with E[sin X] = 0, E[sin² X] = 1/2, E[sin⁴ X] = 3/8,
-//! E[X⁴] = π⁴/5 and E[X⁸] = π⁸/9 for X ~ U(−π, π), the ANOVA terms are
+//! E\[X⁴\] = π⁴/5 and E\[X⁸\] = π⁸/9 for X ~ U(−π, π), the ANOVA terms are
 //!
-//! * f₁ = E[Y | X₁] − E[Y] = (1 + bπ⁴/5) sin X₁, so V₁ = (1 + bπ⁴/5)²/2;
+//! * f₁ = E\[Y | X₁\] − E\[Y\] = (1 + bπ⁴/5) sin X₁, so V₁ = (1 + bπ⁴/5)²/2;
 //! * f₂ = a (sin² X₂ − 1/2), so V₂ = a²(3/8 − 1/4) = a²/8;
 //! * f₃ = b X₃⁴ E[sin X₁] = 0, so V₃ = 0;
 //! * f₁₃ = b sin X₁ (X₃⁴ − π⁴/5), so V₁₃ = (b²/2)(π⁸/9 − π⁸/25) = 8b²π⁸/225;

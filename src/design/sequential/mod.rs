@@ -12,7 +12,7 @@
 //!    simulated damping ratio (against ζ);
 //! 3. folds them into the GP — U ≤ m_26·Ū_26, U ≤ m_24·Ū_24, m_T·(τ + τ_d) ≤ T,
 //!    ζ_min ≤ m_ζ·ζ, each still a posynomial constraint — adds a trust region
-//!    |ln(x/x^k)| ≤ ρ, and re-solves with Clarabel ([`trust`]);
+//!    |ln(x/x^k)| ≤ ρ, and re-solves with Clarabel (`trust.rs`);
 //! 4. simulates the new design and accepts it when the simulated velocity rose by at
 //!    least a tenth of what the corrected model predicted and every simulated
 //!    requirement holds (to `constraint_tolerance`); otherwise ρ is quartered and the

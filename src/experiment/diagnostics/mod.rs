@@ -11,7 +11,7 @@
 //!    not match `kind`. Offending keys are pruned from a copy of the document, and
 //!    serde then deserializes the copy repeatedly, each error pruning its key, so the
 //!    few errors only serde can see (e.g. a misspelt named frequency) join the list.
-//! 3. **Semantics** ([`super::load`] and the `check` of each table in
+//! 3. **Semantics** ([`super::load`](mod@super::load) and the `check` of each table in
 //!    [`super::spec`]): ranges and relations between fields, located with
 //!    [`locate`](super::problem::locate) by the field's dotted path.
 //!

@@ -17,7 +17,7 @@
 //!
 //! A multi-figure study puts the figure id between study and panel. A sweep timeline
 //! holds integers, so its values are written in a unit that makes them whole
-//! ("orifice radius R_o (µm)"), see [`SweepTimeline`]. A blueprint with one tab per
+//! ("orifice radius R_o (µm)"), see [`SweepTimeline`](crate::record::names::SweepTimeline). A blueprint with one tab per
 //! study is sent when the recording is finished, so the viewer opens laid out.
 
 mod blueprint;
