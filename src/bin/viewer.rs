@@ -50,8 +50,10 @@ impl eframe::App for App {
             ctx.request_screenshot(move |image| {
                 let [w, h] = image.size;
                 let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-                match image::save_buffer(&path, &bytes, w as u32, h as u32, image::ColorType::Rgba8)
-                {
+                let saved = microjet::plot::png::encode_rgba(w as u32, h as u32, &bytes)
+                    .ok_or_else(|| format!("cannot encode a {w}×{h} screenshot"))
+                    .and_then(|png| std::fs::write(&path, png).map_err(|e| e.to_string()));
+                match saved {
                     Ok(()) => eprintln!("saved {}", path.display()),
                     Err(e) => eprintln!("error: cannot save {}: {e}", path.display()),
                 }

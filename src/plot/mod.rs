@@ -17,7 +17,7 @@
 
 mod draw;
 mod legend;
-mod png;
+pub mod png;
 mod scale;
 mod series;
 

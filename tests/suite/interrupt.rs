@@ -107,9 +107,9 @@ fn check_outputs(dir: &Path, when: &str) -> Vec<PathBuf> {
                     bytes.starts_with(b"\x89PNG\r\n\x1a\n"),
                     "{when}: {name} has no PNG signature"
                 );
-                let img = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+                let img = microjet::plot::png::decode(&bytes)
                     .unwrap_or_else(|e| panic!("{when}: {name} does not decode: {e}"));
-                assert!(img.width() > 100 && img.height() > 100, "{when}: {name}");
+                assert!(img.width > 100 && img.height > 100, "{when}: {name}");
             }
             "svg" => {
                 let text = String::from_utf8(bytes).expect("svg is UTF-8");
