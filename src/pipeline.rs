@@ -75,6 +75,17 @@ pub fn write_study(
         write_tree_atomic(&dir, &export.files)?;
         written.extend(export.files.iter().map(|(p, _)| dir.join(p)));
     }
+    let md = study_section(experiment, output, elapsed_s);
+    let path = sections.join(format!("{}.md", experiment.file.id));
+    write_atomic(&path, md.as_bytes())?;
+    written.push(path);
+    Ok(written)
+}
+
+/// A study's section of REPORT.md: its heading, definition and run time, figures, the
+/// quantities against the paper, the comparison mark, the study's own prose and its
+/// warnings.
+fn study_section(experiment: &Experiment, output: &StudyOutput, elapsed_s: f64) -> String {
     let f = &experiment.file;
     let mut md = String::new();
     let _ = writeln!(
@@ -124,10 +135,7 @@ pub fn write_study(
         }
         md.push('\n');
     }
-    let path = sections.join(format!("{}.md", f.id));
-    write_atomic(&path, md.as_bytes())?;
-    written.push(path);
-    Ok(written)
+    md
 }
 
 fn fmt_value(v: f64) -> String {

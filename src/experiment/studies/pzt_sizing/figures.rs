@@ -198,6 +198,30 @@ fn joint_marker(v: &Variant) -> Marker {
     )
 }
 
+/// The paper's optimum and the actual PZT as points of the (t_p, R_p) plane.
+fn with_the_two_pzts(panel: Panel, t_um: f64, r_mm: f64) -> Panel {
+    panel
+        .with_marker(
+            Marker::point(
+                PAPER.thickness_um,
+                PAPER.radius_mm,
+                format!(
+                    "paper optimum ({} µm, {} mm)",
+                    PAPER.thickness_um, PAPER.radius_mm
+                ),
+            )
+            .with_color(4),
+        )
+        .with_marker(
+            Marker::point(
+                t_um,
+                r_mm,
+                format!("actual PZT ({} µm, {} mm)", sig(t_um, 3), sig(r_mm, 3)),
+            )
+            .with_color(6),
+        )
+}
+
 /// The two ridges of the 2-D objective, which meet at the joint optimum.
 fn ridges(f: &ExperimentFile, spec: &PztSizingSpec, r: &PztSizingResult) -> Figure {
     let (t_um, r_mm) = (r.actual.0 / UM, r.actual.1 / MM);
@@ -244,26 +268,8 @@ fn ridges(f: &ExperimentFile, spec: &PztSizingSpec, r: &PztSizingResult) -> Figu
                 .map(|(&r, o)| [o[1].x / UM, r / MM]),
         )
         .with_color(2),
-    )
-    .with_marker(
-        Marker::point(
-            PAPER.thickness_um,
-            PAPER.radius_mm,
-            format!(
-                "paper optimum ({} µm, {} mm)",
-                PAPER.thickness_um, PAPER.radius_mm
-            ),
-        )
-        .with_color(4),
-    )
-    .with_marker(
-        Marker::point(
-            t_um,
-            r_mm,
-            format!("actual PZT ({} µm, {} mm)", sig(t_um, 3), sig(r_mm, 3)),
-        )
-        .with_color(6),
     );
+    ridge = with_the_two_pzts(ridge, t_um, r_mm);
     for (m, color) in [
         (DeflectionMetric::SweptVolume, 0),
         (DeflectionMetric::Centre, 1),

@@ -82,6 +82,57 @@ fn power_ceramic(
     Ok(Some((power.piezoceramic.clone(), piezo)))
 }
 
+/// The brute-force cross-check of the GP optimum, when the file asks for one.
+fn brute_force(
+    ctx: &Context<'_>,
+    spec: &DesignSpec,
+    p: &DesignProblem,
+) -> Result<Option<BruteForceResult>, StudyError> {
+    let Some(bf) = &spec.brute_force else {
+        return Ok(None);
+    };
+    let settings = BruteForceSettings {
+        points_per_axis: bf.points_per_axis,
+        levels: bf.levels,
+        shrink: bf.shrink,
+    };
+    let stop = || ctx.cancelled();
+    match brute_force_cancellable(p, &settings, &stop) {
+        Ok(b) => Ok(Some(b)),
+        Err(crate::design::DesignError::Cancelled) => {
+            Err(StudyError::Cancelled(ctx.experiment.file.id.clone()))
+        }
+        Err(e) => Err(design_error(ctx.experiment, e)),
+    }
+}
+
+/// The array's power budget of the confirmed design, when the file names a ceramic.
+fn power(
+    ctx: &Context<'_>,
+    spec: &DesignSpec,
+    p: &DesignProblem,
+    confirmation: Option<&Confirmation>,
+    ceramic: Option<&(String, PiezoProperties)>,
+) -> Result<Option<PowerBudget>, StudyError> {
+    let (Some(c), Some((name, piezo))) = (confirmation, ceramic) else {
+        return Ok(None);
+    };
+    let (flight, demands) = flight_demands(spec)
+        .map_err(|e| ctx.model_error(e))?
+        .ok_or_else(|| ctx.analysis_error("the power budget needs [design.flight]"))?;
+    let device = p.device(&c.design.design).map_err(|e| ctx.model_error(e))?;
+    power_budget(
+        &device,
+        (name, piezo),
+        p.requirements.diaphragm_nodes,
+        &c.design.run,
+        &demands,
+        &flight,
+    )
+    .map(Some)
+    .map_err(|e| ctx.model_error(e))
+}
+
 /// Runs the actuator design study.
 pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, StudyError> {
     let exp = ctx.experiment;
@@ -90,24 +141,7 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
     let p = problem(exp)?;
     let sol = solve(exp, &p)?;
     ctx.progress.advance(1);
-    let brute_force = match &spec.brute_force {
-        Some(bf) => {
-            let settings = BruteForceSettings {
-                points_per_axis: bf.points_per_axis,
-                levels: bf.levels,
-                shrink: bf.shrink,
-            };
-            let stop = || ctx.cancelled();
-            match brute_force_cancellable(&p, &settings, &stop) {
-                Ok(b) => Some(b),
-                Err(crate::design::DesignError::Cancelled) => {
-                    return Err(StudyError::Cancelled(f.id.clone()));
-                }
-                Err(e) => return Err(design_error(exp, e)),
-            }
-        }
-        None => None,
-    };
+    let brute_force = brute_force(ctx, spec, &p)?;
     ctx.progress.advance(1);
     let sim = simulation_settings(f, spec);
     let stop = || ctx.cancelled();
@@ -137,26 +171,7 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
         }
         _ => None,
     };
-    let power = match (&confirmation, &ceramic) {
-        (Some(c), Some((name, piezo))) => {
-            let (flight, demands) = flight_demands(spec)
-                .map_err(|e| ctx.model_error(e))?
-                .ok_or_else(|| ctx.analysis_error("the power budget needs [design.flight]"))?;
-            let device = p.device(&c.design.design).map_err(|e| ctx.model_error(e))?;
-            Some(
-                power_budget(
-                    &device,
-                    (name, piezo),
-                    p.requirements.diaphragm_nodes,
-                    &c.design.run,
-                    &demands,
-                    &flight,
-                )
-                .map_err(|e| ctx.model_error(e))?,
-            )
-        }
-        _ => None,
-    };
+    let power = power(ctx, spec, &p, confirmation.as_ref(), ceramic.as_ref())?;
     ctx.progress.advance(1);
     Ok(ActuatorResult {
         requirements: p.requirements.clone(),
