@@ -186,49 +186,21 @@ impl Context<'_> {
             dt,
             diaphragm_nodes: f.grid.diaphragm_nodes,
             gas,
+            // The loader has checked the process; its default is the paper's.
+            cavity_process: self.cavity_process().unwrap_or_default(),
         };
-        let thermal = gas.then(|| self.thermal_warning(device, conditions.drive_frequency_hz));
         regime_warnings(device, &conditions)
             .into_iter()
-            .chain(thermal.flatten())
-            .map(|w| format!("{} [{}]", w.message, w.code))
+            .map(|mut w| {
+                if w.code == "cavity_not_isothermal" {
+                    w.message.push_str(ISOTHERMAL_HINT);
+                }
+                format!("{} [{}]", w.message, w.code)
+            })
             .collect()
     }
 
-    /// Whether the cavity process fits the cavity's thermal diffusion time
-    /// ([`crate::model::cavity::thermal_regime`]), judged against the shortest period of
-    /// the file's device: its drive's (when the file gives it in Hz) and its Helmholtz
-    /// period (Eq. 13). The paper's isothermal Crook cavity is flagged: its diffusion time
-    /// is ~70 drive periods, which is why `fig3_adiabatic` shows the other limit.
-    fn thermal_warning(
-        &self,
-        device: &crate::model::device::Device,
-        drive_frequency_hz: Option<f64>,
-    ) -> Option<crate::model::device::Warning> {
-        let process = self.cavity_process().ok()?;
-        let helmholtz_hz = crate::theory::helmholtz_frequency_hz(
-            &device.air,
-            device.orifice.radius,
-            device.orifice.length,
-            device.cavity_volume(),
-        )
-        .ok()?;
-        let fastest_hz = drive_frequency_hz.map_or(helmholtz_hz, |hz| hz.max(helmholtz_hz));
-        let mut warning = crate::model::cavity::thermal_regime(
-            device.cavity_height,
-            &device.air,
-            process,
-            1.0 / fastest_hz,
-        )?;
-        if process == crate::model::cavity::CavityProcess::Isothermal {
-            warning.message.push_str(
-                " — the paper's model assumes it; `cavity_process = \"adiabatic\"` in [device] runs the other limit (fig3_adiabatic does for Fig. 3)",
-            );
-        }
-        Some(warning)
-    }
-
-    /// The cavity process of the study's device (default isothermal; checked at load).
+    /// The cavity gas's process of the file's `[device]`.
     pub fn cavity_process(&self) -> Result<crate::model::cavity::CavityProcess, StudyError> {
         spec::device::cavity_process(&self.experiment.file.device).map_err(|e| self.model_error(e))
     }
@@ -239,6 +211,10 @@ impl Context<'_> {
         load::build_device(&f.device, f.grid.diaphragm_nodes).map_err(|e| self.model_error(e))
     }
 }
+
+/// What a file can do about an isothermal cavity the regime check doubts
+/// ([`regime_warnings`] says the paper assumes it).
+const ISOTHERMAL_HINT: &str = "; `cavity_process = \"adiabatic\"` in [device] runs the other limit (fig3_adiabatic does for Fig. 3)";
 
 /// Whether a kind simulates the cavity gas and orifice (`Some(true)`), the plate
 /// alone (`Some(false)`), or no device at all (`None`): which regime checks apply.

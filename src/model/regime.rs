@@ -11,11 +11,17 @@
 //!   is simulated, and the drive period of a sine;
 //! * linear plate theory: the centre deflection of a static solve at the drive
 //!   amplitude against the plate's thickness there, and for a sine drive the same
-//!   times mode 1's resonant amplification 1/(2ζ).
+//!   times mode 1's resonant amplification 1/(2ζ);
+//! * the cavity's thermal process ([`crate::model::cavity::thermal_regime`]) when the gas
+//!   is simulated: its thermal diffusion time against the shortest of the drive period
+//!   (when known) and the Helmholtz period (Eq. 13). The paper's isothermal cavities are
+//!   flagged: the Crook cavity's diffusion time is ~70 drive periods.
 //!
 //! Warnings never stop a run: they are printed and written into REPORT.md.
 
+use crate::model::cavity::{CavityProcess, thermal_regime};
 use crate::model::device::{Device, Warning};
+use crate::model::modal::Mode;
 use crate::model::modal::fundamental_mode;
 use crate::model::plate::Plate;
 use crate::theory;
@@ -45,95 +51,141 @@ pub struct Conditions {
     pub diaphragm_nodes: usize,
     /// Whether the cavity gas and orifice are simulated (not a plate-only study).
     pub gas: bool,
+    /// The cavity gas's process, judged against the cavity's thermal diffusion time.
+    pub cavity_process: CavityProcess,
 }
 
 /// Every regime warning for `device` under `conditions`. Parts that cannot be
 /// computed (an invalid device is reported elsewhere) are skipped.
-// Long (≈85 lines): a flat list of independent checks, one per regime assumption; it
-// reads as the README's table of validity limits.
 pub fn regime_warnings(device: &Device, c: &Conditions) -> Vec<Warning> {
     let mut out = if c.gas { device.warnings() } else { vec![] };
     let plate = Plate::new(device.plate_spec(c.diaphragm_nodes)).ok();
     let mode = plate.as_ref().and_then(|p| fundamental_mode(p).ok());
-    let mut periods: Vec<(&str, &str, f64)> = vec![];
-    if let Some(m) = &mode {
-        periods.push(("dt_structural", "plate mode-1", 1.0 / m.frequency_hz));
-    }
-    if c.gas
-        && let Ok(f_h) = theory::helmholtz_frequency_hz(
+    let helmholtz_hz = if c.gas {
+        theory::helmholtz_frequency_hz(
             &device.air,
             device.orifice.radius,
             device.orifice.length,
             device.cavity_volume(),
         )
-    {
+        .ok()
+    } else {
+        None
+    };
+    out.extend(time_step_warnings(c, mode.as_ref(), helmholtz_hz));
+    if let Some(plate) = &plate {
+        out.extend(deflection_warning(device, c, plate, mode.as_ref()));
+    }
+    if let Some(f_h) = helmholtz_hz {
+        let drive_hz = c.drive_frequency_hz.filter(|f| f.is_finite() && *f > 0.0);
+        let fastest_hz = drive_hz.map_or(f_h, |hz| hz.max(f_h));
+        out.extend(thermal_warning(device, c.cavity_process, 1.0 / fastest_hz));
+    }
+    out
+}
+
+/// Δt against each period it must resolve: plate mode 1, the Helmholtz period (Eq. 13)
+/// and the drive period of a sine.
+fn time_step_warnings(
+    c: &Conditions,
+    mode: Option<&Mode>,
+    helmholtz_hz: Option<f64>,
+) -> Vec<Warning> {
+    let mut periods: Vec<(&str, &str, f64)> = vec![];
+    if let Some(m) = mode {
+        periods.push(("dt_structural", "plate mode-1", 1.0 / m.frequency_hz));
+    }
+    if let Some(f_h) = helmholtz_hz {
         periods.push(("dt_helmholtz", "Helmholtz (Eq. 13)", 1.0 / f_h));
     }
     if let Some(f) = c.drive_frequency_hz.filter(|f| f.is_finite() && *f > 0.0) {
         periods.push(("dt_drive", "drive", 1.0 / f));
     }
-    if let Some(dt) = c.dt.filter(|dt| dt.is_finite() && *dt > 0.0) {
-        for (code, name, period) in periods {
+    let Some(dt) = c.dt.filter(|dt| dt.is_finite() && *dt > 0.0) else {
+        return vec![];
+    };
+    periods
+        .into_iter()
+        .filter(|&(_, _, period)| period / dt < MIN_STEPS_PER_PERIOD)
+        .map(|(code, name, period)| {
             let steps = period / dt;
-            if steps < MIN_STEPS_PER_PERIOD {
-                out.push(Warning {
-                    code: code.into(),
-                    message: format!(
-                        "Δt = {} µs resolves the {name} period ({} µs) with only {:.1} steps \
-                         (< {MIN_STEPS_PER_PERIOD}): Crank-Nicolson's phase error ≈ {:.1} % of that frequency",
-                        sig(dt * 1e6),
-                        sig(period * 1e6),
-                        steps,
-                        100.0 * (2.0 * std::f64::consts::PI / steps).powi(2) / 12.0
-                    ),
-                });
+            Warning {
+                code: code.into(),
+                message: format!(
+                    "Δt = {} µs resolves the {name} period ({} µs) with only {:.1} steps \
+                     (< {MIN_STEPS_PER_PERIOD}): Crank-Nicolson's phase error ≈ {:.1} % of that frequency",
+                    sig(dt * 1e6),
+                    sig(period * 1e6),
+                    steps,
+                    100.0 * (2.0 * std::f64::consts::PI / steps).powi(2) / 12.0
+                ),
             }
-        }
-    }
-    if let Some(plate) = &plate
-        && let Ok(w) = plate.static_deflection(0.0, c.voltage)
-        && let Some(&w0) = w.first()
-    {
-        let thickness = device.diaphragm.thickness
-            + if device.piezo.radius > 0.0 {
-                device.piezo.thickness
-            } else {
-                0.0
-            };
-        let ratio = w0.abs() / thickness;
-        let resonant = match (&mode, c.sine) {
-            (Some(m), true) if m.damping_ratio > 0.0 && m.damping_ratio < 0.5 => {
-                Some(ratio / (2.0 * m.damping_ratio))
-            }
-            (Some(m), true) if m.damping_ratio <= 0.0 => Some(f64::INFINITY),
-            _ => None,
+        })
+        .collect()
+}
+
+/// Linear plate theory: the static centre deflection at the drive amplitude against the
+/// laminate's thickness, and for a sine drive the same amplified by mode 1's 1/(2ζ).
+fn deflection_warning(
+    device: &Device,
+    c: &Conditions,
+    plate: &Plate,
+    mode: Option<&Mode>,
+) -> Option<Warning> {
+    let w = plate.static_deflection(0.0, c.voltage).ok()?;
+    let w0 = *w.first()?;
+    let thickness = device.diaphragm.thickness
+        + if device.piezo.radius > 0.0 {
+            device.piezo.thickness
+        } else {
+            0.0
         };
-        if ratio > MAX_DEFLECTION_RATIO {
-            out.push(Warning {
-                code: "large_deflection".into(),
-                message: format!(
-                    "static centre deflection at {} V is {} µm = {} × the plate thickness {} µm \
-                     (> {MAX_DEFLECTION_RATIO}): linear plate theory underestimates the stiffness",
-                    sig(c.voltage),
-                    sig(w0.abs() * 1e6),
-                    sig(ratio),
-                    sig(thickness * 1e6)
-                ),
-            });
-        } else if let Some(r) = resonant.filter(|r| *r > MAX_DEFLECTION_RATIO) {
-            out.push(Warning {
-                code: "large_deflection_resonant".into(),
-                message: format!(
-                    "at resonance the centre deflection reaches ≈ {:.2} × the plate thickness (static {:.3} × \
-                     amplified by 1/(2ζ), ζ = {:.3}; > {MAX_DEFLECTION_RATIO}): linear plate theory is stretched",
-                    r,
-                    ratio,
-                    mode.as_ref().map_or(0.0, |m| m.damping_ratio)
-                ),
-            });
+    let ratio = w0.abs() / thickness;
+    let resonant = match (mode, c.sine) {
+        (Some(m), true) if m.damping_ratio > 0.0 && m.damping_ratio < 0.5 => {
+            Some(ratio / (2.0 * m.damping_ratio))
         }
+        (Some(m), true) if m.damping_ratio <= 0.0 => Some(f64::INFINITY),
+        _ => None,
+    };
+    if ratio > MAX_DEFLECTION_RATIO {
+        return Some(Warning {
+            code: "large_deflection".into(),
+            message: format!(
+                "static centre deflection at {} V is {} µm = {} × the plate thickness {} µm \
+                 (> {MAX_DEFLECTION_RATIO}): linear plate theory underestimates the stiffness",
+                sig(c.voltage),
+                sig(w0.abs() * 1e6),
+                sig(ratio),
+                sig(thickness * 1e6)
+            ),
+        });
     }
-    out
+    let r = resonant.filter(|r| *r > MAX_DEFLECTION_RATIO)?;
+    Some(Warning {
+        code: "large_deflection_resonant".into(),
+        message: format!(
+            "at resonance the centre deflection reaches ≈ {:.2} × the plate thickness (static {:.3} × \
+             amplified by 1/(2ζ), ζ = {:.3}; > {MAX_DEFLECTION_RATIO}): linear plate theory is stretched",
+            r,
+            ratio,
+            mode.map_or(0.0, |m| m.damping_ratio)
+        ),
+    })
+}
+
+/// The cavity's process against its thermal diffusion time over `shortest_period` (s).
+/// The isothermal process is the paper's assumption, and the message says so.
+fn thermal_warning(
+    device: &Device,
+    process: CavityProcess,
+    shortest_period: f64,
+) -> Option<Warning> {
+    let mut warning = thermal_regime(device.cavity_height, &device.air, process, shortest_period)?;
+    if process == CavityProcess::Isothermal {
+        warning.message.push_str(" — the paper's model assumes it");
+    }
+    Some(warning)
 }
 
 /// Four significant digits for messages.
@@ -159,14 +211,41 @@ mod tests {
             dt,
             diaphragm_nodes: 20,
             gas: true,
+            cavity_process: CavityProcess::Isothermal,
         }
     }
 
     #[test]
-    fn crook_at_the_papers_step_and_drive_is_clean() {
+    fn crook_at_the_papers_step_and_drive_is_clean_but_for_its_isothermal_cavity() {
         let d = Device::crook();
-        let w = regime_warnings(&d, &conditions(d.reference_voltage(), Some(2.5e-6)));
+        let paper = conditions(d.reference_voltage(), Some(2.5e-6));
+        let w = regime_warnings(&d, &paper);
+        // The paper's isothermal Crook cavity: (H/2)²/α ≈ 0.05 s against a Helmholtz
+        // period of ~1 ms, far beyond the tenth of a period an isothermal gas needs.
+        assert_eq!(codes(&w), ["cavity_not_isothermal"], "{w:?}");
+        assert!(w[0].message.contains("the paper's model assumes it"), "{w:?}");
+        let adiabatic = Conditions {
+            cavity_process: CavityProcess::Adiabatic { gamma: 1.4 },
+            ..paper
+        };
+        let w = regime_warnings(&d, &adiabatic);
         assert!(w.is_empty(), "{w:?}");
+    }
+
+    #[test]
+    fn the_thermal_check_takes_the_drive_period_when_it_is_the_shorter() {
+        let mut d = Device::crook();
+        // A 20 µm cavity: τ_th = (10 µm)²/α ≈ 4.7 µs — isothermal against the Helmholtz
+        // period, not against a 1 MHz drive (period 1 µs).
+        d.cavity_height = 20e-6;
+        let slow = conditions(20.0, None);
+        assert!(!codes(&regime_warnings(&d, &slow)).contains(&"cavity_not_isothermal"));
+        let fast = Conditions {
+            drive_frequency_hz: Some(1e6),
+            sine: true,
+            ..slow
+        };
+        assert!(codes(&regime_warnings(&d, &fast)).contains(&"cavity_not_isothermal"));
     }
 
     #[test]

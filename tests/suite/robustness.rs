@@ -190,6 +190,7 @@ fn exercise(text: &str) {
                     dt: f.grid.dt_us.map(|us| us * 1e-6),
                     diaphragm_nodes: f.grid.diaphragm_nodes,
                     gas: true,
+                    cavity_process: Default::default(),
                 },
             );
         }
@@ -330,6 +331,7 @@ proptest! {
                 dt: Some(1e-6),
                 diaphragm_nodes: nodes,
                 gas: true,
+                cavity_process: Default::default(),
             });
         }
     }
