@@ -223,7 +223,10 @@ mod tests {
         // The paper's isothermal Crook cavity: (H/2)²/α ≈ 0.05 s against a Helmholtz
         // period of ~1 ms, far beyond the tenth of a period an isothermal gas needs.
         assert_eq!(codes(&w), ["cavity_not_isothermal"], "{w:?}");
-        assert!(w[0].message.contains("the paper's model assumes it"), "{w:?}");
+        assert!(
+            w[0].message.contains("the paper's model assumes it"),
+            "{w:?}"
+        );
         let adiabatic = Conditions {
             cavity_process: CavityProcess::Adiabatic { gamma: 1.4 },
             ..paper
