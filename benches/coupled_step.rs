@@ -276,6 +276,12 @@ fn count_steps(spec: &str) {
         best * 1e6,
         actuator.evaluations_per_step()
     );
+    // The final state to all digits, so that two variants can be compared bit for bit.
+    let s = actuator.sample();
+    println!(
+        "{variant} N={n}: final state: Ū {:e} m/s, P_c {:e} Pa, w(0) {:e} m, ṁ {:e} kg/s, ΔV {:e} m³",
+        s.jet_velocity, s.cavity_pressure, s.centre_deflection, s.mass_flow, s.swept_volume
+    );
 }
 
 fn main() {

@@ -127,7 +127,9 @@ pub struct Orifice {
     /// Committed profile u1^n at the unknowns, m/s, by pairs of rows, followed by the
     /// middle row's value in both lanes (the last pair's middle-side neighbour).
     u: Vec<Lanes>,
-    /// The same profile in natural order, axis to wall (the wall entry always 0).
+    /// The same profile in natural order, axis to wall (the wall entry 0 without slip),
+    /// after one leading slot: node j at index j + 1. The slot takes the padding row's
+    /// (zero) value, so that the commit writes both lanes of every pair without a branch.
     profile: Vec<f64>,
     /// The Δ-form system's factors.
     system: Twisted,
@@ -220,7 +222,7 @@ impl Orifice {
             stencil,
             middle_stencil: rows[layout.middle],
             u: vec![Lanes::default(); layout.pairs + 1],
-            profile: vec![0.0; n],
+            profile: vec![0.0; n + 1],
             delta: vec![Lanes::default(); layout.pairs],
             delta_middle: 0.0,
             slope: vec![Lanes::default(); layout.pairs],
@@ -246,7 +248,7 @@ impl Orifice {
 
     /// Committed inlet velocity u1 at the nodes, m/s (axis first, wall last).
     pub fn profile(&self) -> &[f64] {
-        &self.profile
+        &self.profile[1..]
     }
 
     /// Node radii, m (uniform, from 0 to R_o).

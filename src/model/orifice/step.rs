@@ -186,9 +186,10 @@ impl Orifice {
         let c = self.coefficients(input);
         let x_mid = self.factor_eliminate(&c);
         let d = self.slope_terms(&c, density_slope);
-        let (stencil, u, slope) = (&self.stencil[..], &self.u[..], &mut self.slope[..]);
-        let pairs = stencil.len();
-        assert!(u.len() == pairs + 1 && slope.len() == pairs && self.delta.len() == pairs);
+        // All cut to the factors' length, so that the visits' indices need no checks.
+        let pairs = self.system.layout().pairs;
+        let (stencil, u) = (&self.stencil[..pairs], &self.u[..=pairs]);
+        let slope = &mut self.slope[..pairs];
         let rhs = |u: Lanes, delta: Lanes| {
             Lanes::splat(d.source_dt) + u * (Lanes::splat(d.b_dt) - d.a_dt * (u + delta))
                 - d.alpha * delta
@@ -232,26 +233,27 @@ impl Orifice {
                 (pressure_change, mean + pressure_change * mean_slope)
             }
         };
-        let u = &mut self.u[..];
-        let last = u.len() - 1;
-        for ((u, &d), &s) in u[..last].iter_mut().zip(&self.delta).zip(&self.slope) {
+        // The profile in natural order (see the `profile` field): pair p's top lane is
+        // node p − t (t the padding rows, at slot 1 − t + p), its bottom lane node m−1−p
+        // (slot m − p), the middle row node k (slot k + 1), the wall node m (slot m + 1).
+        let layout = self.system.layout();
+        let (pairs, k, m) = (layout.pairs, layout.middle, layout.rows);
+        let (u, u_middle) = self.u.split_at_mut(pairs);
+        let (head, tail) = self.profile.split_at_mut(k + 2);
+        let (tops, bottoms) = (&mut head[1 + k - pairs..], &mut tail[..pairs]);
+        let natural = tops.iter_mut().zip(bottoms.iter_mut().rev());
+        let increments = self.delta.iter().zip(&self.slope);
+        for ((u, (&d, &s)), (top, bottom)) in u.iter_mut().zip(increments).zip(natural) {
             // A padding row's Δu and slope are zero, so its value stays zero.
             *u = *u + (d + change * s);
+            (*top, *bottom) = (u.top(), u.bottom());
         }
-        u[last] = u[last] + Lanes::splat(self.delta_middle + change * self.slope_middle);
-        let layout = self.system.layout();
-        for (p, v) in u[..last].iter().enumerate() {
-            let (top, bottom) = layout.rows_of(p);
-            if let Some(j) = top {
-                self.profile[j] = v.top();
-            }
-            self.profile[bottom] = v.bottom();
-        }
-        self.profile[layout.middle] = u[last].top();
+        let u_middle = &mut u_middle[0];
+        *u_middle = *u_middle + Lanes::splat(self.delta_middle + change * self.slope_middle);
+        head[k + 1] = u_middle.top();
         if self.slip.is_some() {
-            let n = self.profile.len();
             let (near, far) = self.wall;
-            self.profile[n - 1] = near * self.profile[n - 2] + far * self.profile[n - 3];
+            self.profile[m + 1] = near * self.profile[m] + far * self.profile[m - 1];
         }
         self.mean_committed = mean;
         self.pending = Pending::None;
