@@ -199,6 +199,37 @@ impl TwistedPenta {
             *x = value;
             (older, newer) = (newer, value);
         }
+        self.finish(x, middle, older, newer);
+    }
+
+    /// [`Self::solve_in_place`] with the pairs' right-hand sides taken from `rhs` (pair 0
+    /// first, at least P of them) as the forward substitution reaches them, so that a
+    /// caller's right-hand side is formed inside the loop instead of in a pass of its own;
+    /// `x` (length P) gets the solution. The same arithmetic, bit for bit.
+    #[inline(always)]
+    pub fn solve_from(
+        &self,
+        x: &mut [Lanes],
+        rhs: impl Iterator<Item = Lanes>,
+        middle: &mut [f64; 2],
+    ) {
+        let factors = &self.factors[..];
+        let x = &mut x[..factors.len()];
+        let (mut older, mut newer) = (Lanes::default(), Lanes::default());
+        for ((f, x), b) in factors.iter().zip(x.iter_mut()).zip(rhs) {
+            let value = (b - f.forward2 * older) - f.forward1 * newer;
+            *x = value;
+            (older, newer) = (newer, value);
+        }
+        self.finish(x, middle, older, newer);
+    }
+
+    /// The middle pair and the backward substitution, after a forward pass that left the
+    /// last two pairs' values in `older` and `newer`.
+    #[inline(always)]
+    fn finish(&self, x: &mut [Lanes], middle: &mut [f64; 2], older: Lanes, newer: Lanes) {
+        let factors = &self.factors[..];
+        let x = &mut x[..factors.len()];
         let [c0, c1, c2, c3] = self.middle_forward;
         let b_k = middle[0] - (c0 * newer).sum() - (c1 * older).sum();
         let b_k1 = middle[1] - (c2 * newer).sum() - (c3 * older).sum();
@@ -256,7 +287,12 @@ mod tests {
             let layout = t.layout();
             let mut pairs = layout.pairs_of(&b);
             let mut middle = layout.middle_of(&b).to_array();
+            let mut from = vec![Lanes::default(); pairs.len()];
+            let mut middle_from = middle;
+            t.solve_from(&mut from, pairs.clone().into_iter(), &mut middle_from);
             t.solve_in_place(&mut pairs, &mut middle);
+            assert_eq!(from, pairs, "n = {n}: solve_from is solve_in_place");
+            assert_eq!(middle_from, middle, "n = {n}");
             for (p, v) in pairs.iter().enumerate() {
                 if layout.rows_of(p).0.is_none() {
                     assert_eq!(v.top(), 0.0, "padding stays zero");

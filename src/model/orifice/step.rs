@@ -154,9 +154,9 @@ impl Orifice {
     pub fn trial_step(&mut self, input: &OrificeStepInput) -> OrificeStepOutput {
         let c = self.coefficients(input);
         let x_mid = self.factor_eliminate(&c);
-        let (stencil, u) = (&self.stencil[..], &self.u[..]);
-        let pairs = stencil.len();
-        assert!(u.len() == pairs + 1 && self.delta.len() == pairs);
+        // Cut to the factors' length, so that the visits' indices need no checks.
+        let pairs = self.system.layout().pairs;
+        let (stencil, u) = (&self.stencil[..pairs], &self.u[..=pairs]);
         let mut mean = Lanes::default();
         self.system.substitute(&mut self.delta, x_mid, |p, delta| {
             mean = mean + stencil[p].weight * (u[p] + delta);

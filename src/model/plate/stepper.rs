@@ -196,15 +196,11 @@ impl PlateStepper {
     pub fn begin_step(&mut self) {
         let rhs = |c: &NodePair, w: Lanes, v: Lanes| c.twice_diag * w + c.two_m_over_dt * v;
         let free = &mut self.free[..];
-        for ((f, c), (&w, &v)) in free
-            .iter_mut()
-            .zip(&self.pairs)
-            .zip(self.w.iter().zip(&self.v))
-        {
-            *f = rhs(c, w, v);
-        }
+        // The right-hand side formed as the forward substitution reaches each pair.
+        let pairs_rhs = (self.pairs.iter().zip(self.w.iter().zip(&self.v)))
+            .map(|(c, (&w, &v))| rhs(c, w, v));
         let mut middle = rhs(&self.middle, self.w_middle, self.v_middle).to_array();
-        self.solver.solve_in_place(free, &mut middle);
+        self.solver.solve_from(free, pairs_rhs, &mut middle);
         let mut volume = Lanes::default();
         for ((f, c), &w) in free.iter_mut().zip(&self.pairs).zip(&self.w) {
             *f = *f - w;
