@@ -303,13 +303,11 @@ impl Actuator {
         let air = self.device.air;
         let old = self.cavity;
         let rigid = self.config.environment == Environment::RigidDiaphragm;
-        if !rigid {
-            self.plate.begin_step();
-        }
         let (new_cavity, pressure_mean, mass_flow, inlet) = if self.orifice.is_some() {
             self.balance_pressure(v_mean, t1)?
         } else {
             // Vacuum: both faces of the plate at ambient.
+            self.plate.begin_step();
             (old, 0.0, 0.0, 0.0)
         };
         if !rigid {
@@ -413,7 +411,7 @@ impl Actuator {
         let pa = air.ambient_pressure;
         let old = self.cavity;
         let rigid = self.config.environment == Environment::RigidDiaphragm;
-        let (plate, orifice) = (&self.plate, self.orifice.as_mut().expect("an orifice"));
+        let (plate, orifice) = (&mut self.plate, self.orifice.as_mut().expect("an orifice"));
         // V = V₀ − ΔV with ΔV affine in the step-mean net pressure P_a − (Pⁿ + x)/2.
         let volume_slope = if rigid {
             0.0
@@ -424,11 +422,6 @@ impl Actuator {
         let (p_1, p_2) = self.previous_pressure;
         let mut trial = 3.0 * old.pressure - 3.0 * p_1 + p_2;
         for evaluation in 1..=MAX_CORRECTIONS {
-            let swept = if rigid {
-                0.0
-            } else {
-                plate.trial_swept_volume(pa - 0.5 * (old.pressure + trial), v_mean)
-            };
             let linear = orifice.linearise(
                 &OrificeStepInput {
                     inlet_pressure_old: old.pressure,
@@ -438,6 +431,17 @@ impl Actuator {
                 },
                 self.gas.density_slope(trial),
             );
+            // The plate's unloaded response after the orifice's solves: the two are
+            // independent, and in this order the plate's work overlaps the end of the
+            // orifice's dependency chains.
+            if evaluation == 1 && !rigid {
+                plate.begin_step();
+            }
+            let swept = if rigid {
+                0.0
+            } else {
+                plate.trial_swept_volume(pa - 0.5 * (old.pressure + trial), v_mean)
+            };
             let balance = PressureBalance {
                 trial_pressure: trial,
                 volume: self.rest_volume - swept,
