@@ -7,7 +7,9 @@
 //!   refinement of Δr and Δt (observed order ≈ 2);
 //! * σ = 1 and Kn → 0 give the no-slip solver's numbers exactly;
 //! * the linearised step (the coupled solver's path) differentiates the slip step;
-//! * the committed mean is the cross-section mean of the profile with its slip wall value.
+//! * the committed mean is the cross-section mean of the profile with its slip wall value,
+//!   and the committed profile is in natural order with its wall value, for every grid
+//!   size (both layouts of the solver's pairs of rows, with and without slip).
 //!
 //! Geometry: the Crook orifice of `orifice.rs` with a mean free path giving Kn = 0.05
 //! (λ/(2R_o)), the middle of the slip regime, so that slip changes the flow by ~50 %.
@@ -296,4 +298,58 @@ fn the_linear_response_with_slip_matches_the_time_domain() {
         (gain_td / gain_fd - 1.0).abs() < 0.01 * (gain_fd - 1.0),
         "{gain_td} vs {gain_fd}"
     );
+}
+
+/// The linearised commit (the coupled step's path) writes the profile from the solver's
+/// pairs of rows in one pass; on every grid from the smallest up (both pair layouts: with
+/// and without a padding row), with and without slip, the profile it leaves is the one
+/// whose cross-section mean is the committed mean, and its wall value is zero without
+/// slip and Maxwell's u_w = c_near·u_{N−2} + c_far·u_{N−3} with it.
+#[test]
+fn linearised_commit_leaves_the_natural_profile_on_every_grid() {
+    let air = rarefied(KNUDSEN);
+    let kt = air.kt();
+    let pressure = |step: usize| air.ambient_pressure + 200.0 * (0.3 * step as f64).sin();
+    for n in MIN_POINTS..=12 {
+        for wall in [None, slip(SIGMA)] {
+            let mut o = Orifice::with_slip(GEOMETRY, air, n, 2e-5, wall).unwrap();
+            let dr = GEOMETRY.radius / (n - 1) as f64;
+            let (near, far) = slip::wall_coefficients(o.slip_length(), dr);
+            for step in 0..40 {
+                let (p_old, p_new) = (pressure(step), pressure(step + 1));
+                o.linearise(
+                    &OrificeStepInput {
+                        inlet_pressure_old: p_old,
+                        inlet_pressure_new: p_new,
+                        inlet_density_old: p_old / kt,
+                        inlet_density_new: p_new / kt,
+                    },
+                    1.0 / kt,
+                );
+                // A pressure change from the trial one, as a corrected step commits.
+                o.commit_linearised(0.5);
+                let u = o.profile();
+                assert_eq!(u.len(), n);
+                let scale = u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                assert!(scale > 0.0, "N = {n}: the flow moves");
+                let mean = cross_section_mean(o.radii(), u);
+                assert!(
+                    (mean - o.mean_velocity()).abs() <= 1e-13 * scale,
+                    "N = {n}, slip {}: mean {mean:e} vs committed {:e}",
+                    wall.is_some(),
+                    o.mean_velocity()
+                );
+                let wall_value = near * u[n - 2] + far * u[n - 3];
+                assert!(
+                    (u[n - 1] - wall_value).abs() <= 1e-15 * scale,
+                    "N = {n}, slip {}: wall {:e} vs {wall_value:e}",
+                    wall.is_some(),
+                    u[n - 1]
+                );
+                if wall.is_none() {
+                    assert_eq!(u[n - 1], 0.0, "N = {n}: no-slip wall");
+                }
+            }
+        }
+    }
 }
