@@ -4,7 +4,8 @@
 //!
 //! Criterion's timings move with the machine's load. For comparing variants on a busy
 //! machine there is a second mode that runs a fixed number of steps and prints the
-//! evaluations (orifice solves) per step and the best time per step over many short blocks:
+//! evaluations (orifice solves) per step, the best time per step over many short blocks and
+//! the final state to all digits (two builds compared bit for bit):
 //!
 //! ```text
 //! MICROJET_STEPS=coupled:20:10000 target/release/deps/coupled_step-…

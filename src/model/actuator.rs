@@ -1,7 +1,9 @@
 //! The coupled actuator: diaphragm + PZT, cavity and orifice advanced together.
 //!
 //! One step n → n+1 (Δt fixed):
-//! 1. the plate's unloaded response is formed once ([`PlateStepper::begin_step`]);
+//! 1. the plate's unloaded response is formed once ([`PlateStepper::begin_step`]), after
+//!    the orifice's first linearisation of step 2, which does not depend on it: in that
+//!    order the plate's work overlaps the end of the orifice's dependency chains;
 //! 2. the end-of-step cavity pressure P solves P = P_eos(M(P)/V(P)) with
 //!    M(P) = M^n − Δt(ṁ^n + ṁ(P))/2: the plate's swept volume is affine in P (O(1) per
 //!    evaluation), and the orifice step is linearised in P about a predicted pressure
