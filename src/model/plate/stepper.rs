@@ -197,7 +197,11 @@ impl PlateStepper {
         let rhs = |c: &NodePair, w: Lanes, v: Lanes| c.twice_diag * w + c.two_m_over_dt * v;
         let free = &mut self.free[..];
         // The right-hand side formed as the forward substitution reaches each pair.
-        let pairs_rhs = (self.pairs.iter().zip(self.w.iter().zip(&self.v)))
+        let state = self.w.iter().zip(&self.v);
+        let pairs_rhs = self
+            .pairs
+            .iter()
+            .zip(state)
             .map(|(c, (&w, &v))| rhs(c, w, v));
         let mut middle = rhs(&self.middle, self.w_middle, self.v_middle).to_array();
         self.solver.solve_from(free, pairs_rhs, &mut middle);
