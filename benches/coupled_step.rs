@@ -4,7 +4,8 @@
 //!
 //! Criterion's timings move with the machine's load. For comparing variants on a busy
 //! machine there is a second mode that runs a fixed number of steps and prints the
-//! evaluations (orifice solves) per step and the best time per step over many short blocks:
+//! evaluations (orifice solves) per step, the best time per step over many short blocks and
+//! the final state to all digits (two builds compared bit for bit):
 //!
 //! ```text
 //! MICROJET_STEPS=coupled:20:10000 target/release/deps/coupled_step-…
@@ -275,6 +276,12 @@ fn count_steps(spec: &str) {
         "{variant} N={n}: best {:.4} µs per step, {:.3} orifice evaluations per step ({before:.3} over the warm-up)",
         best * 1e6,
         actuator.evaluations_per_step()
+    );
+    // The final state to all digits, so that two variants can be compared bit for bit.
+    let s = actuator.sample();
+    println!(
+        "{variant} N={n}: final state: Ū {:e} m/s, P_c {:e} Pa, w(0) {:e} m, ṁ {:e} kg/s, ΔV {:e} m³",
+        s.jet_velocity, s.cavity_pressure, s.centre_deflection, s.mass_flow, s.swept_volume
     );
 }
 
