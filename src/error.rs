@@ -39,6 +39,23 @@ pub enum ModelError {
         /// Simulated time at which the run stopped, s.
         time: f64,
     },
+    /// A run would take more time steps than its caller's budget allows; it was not
+    /// started.
+    #[error(
+        "the run needs {steps} time steps (Δt = {} s over {} s), over the budget of {budget} steps per run",
+        short(*dt),
+        short(*duration)
+    )]
+    StepBudget {
+        /// Steps the run would take.
+        steps: u64,
+        /// The budget.
+        budget: u64,
+        /// Its time step, s.
+        dt: f64,
+        /// Its duration, s.
+        duration: f64,
+    },
 }
 
 /// A number to 6 significant digits in exponent form (`1.6e-4`, not

@@ -19,6 +19,10 @@
 //! uses 4 periods for the same reason). A run that only needs the peak and the puff
 //! duration ([`Extent::PuffOnly`]) stops once Ū has fallen to Ū_peak/e after its peak,
 //! at least 1.5 × the peak time and two plate periods after the step.
+//!
+//! A run longer than `max_steps_per_run` time steps (when set) is refused before it
+//! starts: a caller sweeping many designs (the Pareto fronts) keeps its cost bounded
+//! and reports the designs it could not afford to simulate instead of stalling on one.
 
 use crate::analysis::energy::{EnergyMeter, EnergyTally, dielectric_capacitance};
 use crate::analysis::puff::PuffShape;
@@ -43,6 +47,9 @@ pub struct SimulationSettings {
     pub trace_points: usize,
     /// A full run lasts at least this many periods 2π/ω_n of Eq. 13.
     pub inflow_periods: f64,
+    /// Most time steps of one run (None: no limit); a longer run is refused with
+    /// [`ModelError::StepBudget`](crate::error::ModelError) before it starts.
+    pub max_steps_per_run: Option<u64>,
 }
 
 /// The time step and the duration of a design's full run, s.
@@ -190,6 +197,15 @@ pub fn run_design_cancellable(
     options: &RunOptions,
     stop: &dyn Fn() -> bool,
 ) -> Result<PuffRun> {
+    let total = (grid.duration / grid.dt).round().max(1.0) as u64;
+    if let Some(budget) = settings.max_steps_per_run.filter(|&b| total > b) {
+        return Err(crate::error::ModelError::StepBudget {
+            steps: total,
+            budget,
+            dt: grid.dt,
+            duration: grid.duration,
+        });
+    }
     let r = &problem.requirements;
     let device = problem.device(x)?;
     let mut config = SimulationConfig::new(grid.dt);
@@ -215,7 +231,6 @@ pub fn run_design_cancellable(
     let mut samples: Vec<[f64; 2]> = vec![];
     let (mut max_w, mut max_p) = (0.0_f64, 0.0_f64);
     let mut steps = 0u64;
-    let total = (grid.duration / grid.dt).round().max(1.0) as u64;
     // The same samples as keeping all and taking every stride-th (a full run never
     // stops early), without the memory.
     let stride = total.div_ceil(options.trace_points.max(2) as u64).max(1);

@@ -18,9 +18,10 @@ use microjet::design::plate_law::{PlateLaws, plate_response};
 use microjet::design::problem::{ConstraintKind, DESIGN_VARIABLES, DesignVector, RD, S, TD, U};
 use microjet::design::verify::{SimulationSettings, simulate};
 use microjet::design::{DesignError, DesignProblem, GpError, PuffTimeModel, Requirements};
+use microjet::experiment::spec::RangeSpec;
 use microjet::experiment::{self, NoProgress, studies};
 
-use crate::support::{experiment_path, load_experiment};
+use crate::support::{experiment_path, load_experiment, quantity_value};
 
 fn flight_requirements() -> Requirements {
     studies::design::requirements(&load_experiment("design_flight.toml")).expect("requirements")
@@ -263,6 +264,7 @@ fn simulated_optimum_puffs_without_inflow_within_the_bound() {
         orifice_nodes: 20,
         trace_points: 100,
         inflow_periods: 4.0,
+        max_steps_per_run: None,
     };
     let s = simulate(&problem, &sol, &settings).expect("simulation");
     let bound = problem.requirements.max_response_time.expect("bound");
@@ -293,6 +295,43 @@ fn simulated_optimum_puffs_without_inflow_within_the_bound() {
         "simulated / estimate = {}",
         s.peak_ratio
     );
+}
+
+/// A run over the step budget is refused before it starts, naming its steps and the
+/// budget; at the budget exactly it runs.
+#[test]
+fn a_run_over_the_step_budget_is_refused() {
+    let problem = DesignProblem::new(flight_requirements()).expect("problem");
+    let sol = problem.solve().expect("solvable");
+    let mut settings = SimulationSettings {
+        duration_response_times: 3.0,
+        steps_per_time_scale: 200,
+        orifice_nodes: 20,
+        trace_points: 100,
+        inflow_periods: 4.0,
+        max_steps_per_run: None,
+    };
+    let steps = simulate(&problem, &sol, &settings)
+        .expect("simulation")
+        .run
+        .steps;
+    settings.max_steps_per_run = Some(steps);
+    assert_eq!(
+        simulate(&problem, &sol, &settings)
+            .expect("at the budget")
+            .run
+            .steps,
+        steps
+    );
+    settings.max_steps_per_run = Some(steps - 1);
+    match simulate(&problem, &sol, &settings) {
+        Err(e @ microjet::error::ModelError::StepBudget { .. }) => {
+            let text = e.to_string();
+            assert!(text.contains(&format!("{steps} time steps")), "{text}");
+            assert!(text.contains(&format!("budget of {}", steps - 1)), "{text}");
+        }
+        other => panic!("expected a step-budget error, got {other:?}"),
+    }
 }
 
 fn conflict_names(e: &DesignError) -> Vec<String> {
@@ -384,9 +423,13 @@ fn helmholtz_orifice_study_reproduces_eqs_20_27_and_33() {
 #[test]
 fn pareto_fronts_are_monotone() {
     let mut exp = load_experiment("design_pareto.toml");
-    if let Some(p) = exp.file.design.as_mut().and_then(|d| d.pareto.as_mut()) {
-        p.response_time_burst_periods.points = 12;
-        p.min_damping_ratio.points = 12;
+    if let Some(d) = exp.file.design.as_mut() {
+        // The GP fronts only (confirmation: the next test).
+        d.confirmation = None;
+        if let Some(p) = d.pareto.as_mut() {
+            p.response_time_burst_periods.points = 12;
+            p.min_damping_ratio.points = 12;
+        }
     }
     let out = experiment::run(&exp, &NoProgress).expect("study");
     let fig = &out.figures[0];
@@ -413,6 +456,52 @@ fn pareto_fronts_are_monotone() {
             "a looser Helmholtz margin lowered U: {w:?}"
         );
     }
+}
+
+/// The confirmed fronts: every confirmed point holds in simulation (no inflow, the puff
+/// within its bound, the simulated Helmholtz margin), and at zeta_min = 1 with the flight
+/// bound (the flight problem itself) the confirmed design is design_flight's.
+#[test]
+fn pareto_points_are_confirmed_in_simulation() {
+    let mut exp = load_experiment("design_pareto.toml");
+    if let Some(p) = exp.file.design.as_mut().and_then(|d| d.pareto.as_mut()) {
+        p.response_time_burst_periods = RangeSpec {
+            from: 0.25,
+            to: 1.0,
+            points: 2,
+            log: true,
+        };
+        p.min_damping_ratio = RangeSpec {
+            from: 0.5,
+            to: 1.0,
+            points: 2,
+            log: false,
+        };
+    }
+    let out = experiment::run(&exp, &NoProgress).expect("study");
+    let q = |id: &str| quantity_value(&out, &format!("design.pareto.{id}"));
+    assert_eq!(q("confirmed_points"), 4.0);
+    assert_eq!(q("unconfirmed_points"), 0.0);
+    assert!(q("confirmed_min_inflow_ratio") >= 0.0);
+    assert!(q("confirmed_max_puff_to_bound") <= 1.0 + 1e-3);
+    assert!(q("confirmed_max_zeta_min_to_zeta_sim") <= 1.0 + 1e-3);
+    let flight =
+        experiment::run(&load_experiment("design_flight.toml"), &NoProgress).expect("flight");
+    let u_flight = quantity_value(&flight, "design.flight.confirmed.simulated_peak_m_s");
+    // Panel b's confirmed series (after the GP front): its point at zeta_min = 1.
+    let confirmed = &out.figures[0].panels[1].series[1].points;
+    let at_one = confirmed
+        .iter()
+        .find(|p| p[0] == 1.0)
+        .expect("zeta_min = 1 confirmed");
+    assert!(
+        rel(at_one[1], u_flight) < 1e-9,
+        "{} vs {u_flight}",
+        at_one[1]
+    );
+    // At the flight bound (0.25 burst periods) of front a, the same design.
+    let a = &out.figures[0].panels[0].series[1].points;
+    assert!(rel(a[0][1], u_flight) < 1e-9, "{} vs {u_flight}", a[0][1]);
 }
 
 #[test]

@@ -181,6 +181,10 @@ pub struct DesignVerificationSpec {
     /// lobe of a barely oscillating cavity comes late).
     #[serde(default = "default_inflow_periods")]
     pub inflow_periods: f64,
+    /// Most time steps of one coupled run (none: no limit); a design whose run would be
+    /// longer is not simulated (a Pareto point stays unconfirmed with the reason).
+    #[serde(default)]
+    pub max_steps_per_run: Option<u64>,
 }
 
 fn default_inflow_periods() -> f64 {
@@ -500,6 +504,14 @@ impl DesignVerificationSpec {
             1000.0,
             " (periods of Eq. 13)",
         );
+        if let Some(n) = v.max_steps_per_run {
+            c.count(
+                "design.verification.max_steps_per_run",
+                usize::try_from(n).unwrap_or(usize::MAX),
+                1_000,
+                10_000_000_000,
+            );
+        }
     }
 }
 

@@ -207,6 +207,7 @@ pub fn simulation_settings(file: &ExperimentFile, spec: &DesignSpec) -> Option<S
         orifice_nodes: file.grid.orifice_nodes,
         trace_points: TRACE_POINTS,
         inflow_periods: v.inflow_periods,
+        max_steps_per_run: v.max_steps_per_run,
     })
 }
 

@@ -120,6 +120,7 @@ pub fn design_nominal(
         // The puff window of the design's own check before the confirmation's longer
         // no-inflow window (inflow_periods): the tolerance samples keep their numbers.
         inflow_periods: 0.0,
+        max_steps_per_run: None,
     };
     let check = simulate(&p, &sol, &settings).map_err(model)?;
     let run = StepRun {

@@ -1,7 +1,10 @@
-//! The `actuator` figures: the optimum drawn to scale, and the simulated puff against
-//! the GP's estimate and the response-time bound.
+//! The `actuator` figures: the optimum drawn to scale (with a confirmation, the
+//! confirmed design too: it is the one the coupled model vouches for, and its sizes
+//! differ from the GP's), and the simulated puff against the GP's estimate and the
+//! response-time bound.
 
 use super::ActuatorResult;
+use crate::design::problem::{DesignVector, Performance};
 use crate::design::verify::SimulationCheck;
 use crate::experiment::spec::{DesignSpec, ExperimentFile};
 use crate::experiment::studies::common::marks::{value_line, value_point};
@@ -28,19 +31,45 @@ pub fn figures(f: &ExperimentFile, _: &DesignSpec, r: &ActuatorResult) -> Vec<Fi
 }
 
 /// Cross-section of the design drawn to scale (µm): PZT, diaphragm, cavity, lid with
-/// the orifice, and the clamping walls; the whole device and the orifice region.
+/// the orifice, and the clamping walls; the whole device and the orifice region. With a
+/// confirmation, a second row draws the confirmed design the same way.
 fn layout(id: &str, r: &ActuatorResult) -> Figure {
-    let drawing = Drawing::new(r);
-    let whole = drawing.section("a) the whole device, to scale", 1.1 * drawing.outer, true);
-    let zoom_half = (6.0 * drawing.ro)
-        .max(1.6 * (drawing.top - drawing.bottom))
-        .min(1.1 * drawing.outer);
-    let zoom = drawing.section("b) the orifice region, to scale", zoom_half, false);
+    let gp = Drawing::new(r, &r.solution.design, &r.solution.performance);
+    let Some(c) = &r.confirmation else {
+        return Figure::grid(
+            id.to_string(),
+            "The Clarabel optimum drawn to scale",
+            (2, 1),
+            gp.sections(
+                "a) the whole device, to scale",
+                "b) the orifice region, to scale",
+            )
+            .to_vec(),
+        );
+    };
+    let confirmed = Drawing::new(r, &c.design.design, &c.design.performance);
+    let mut panels = gp
+        .sections(
+            &format!(
+                "a) the Clarabel (GP) optimum, to scale: GP estimate {} m/s, simulated {} m/s",
+                sig(r.solution.gp_velocity, 4),
+                sig(c.iterations[0].simulated_velocity, 4)
+            ),
+            "b) the GP optimum's orifice region, to scale",
+        )
+        .to_vec();
+    panels.extend(confirmed.sections(
+        &format!(
+            "c) the confirmed design (sequential GP), to scale: simulated {} m/s",
+            sig(c.design.run.peak_velocity, 4)
+        ),
+        "d) the confirmed design's orifice region, to scale",
+    ));
     Figure::grid(
         id.to_string(),
-        "The Clarabel optimum drawn to scale",
-        (2, 1),
-        vec![whole, zoom],
+        "The Clarabel optimum and the design the coupled model confirms, drawn to scale",
+        (2, 2),
+        panels,
     )
 }
 
@@ -66,9 +95,8 @@ fn rect(x0: f64, x1: f64, y0: f64, y1: f64) -> Vec<[f64; 2]> {
 }
 
 impl Drawing {
-    fn new(r: &ActuatorResult) -> Drawing {
-        let d = r.solution.design;
-        let perf = r.solution.performance;
+    /// The sizes `d` (with their PZT, from `perf`) of `r`'s problem.
+    fn new(r: &ActuatorResult, d: &DesignVector, perf: &Performance) -> Drawing {
         let u = 1e6;
         let (ro, l, h, rd, td) = (
             d.orifice_radius * u,
@@ -133,6 +161,17 @@ impl Drawing {
             (String::new(), rect(-outer, -ro, h, top), false, 6),
             ("walls".into(), rect(rd, outer, bottom, h), false, 2),
             (String::new(), rect(-outer, -rd, bottom, h), false, 2),
+        ]
+    }
+
+    /// The whole device (with the legend) and the orifice region, captioned.
+    fn sections(&self, whole: &str, zoom: &str) -> [Panel; 2] {
+        let zoom_half = (6.0 * self.ro)
+            .max(1.6 * (self.top - self.bottom))
+            .min(1.1 * self.outer);
+        [
+            self.section(whole, 1.1 * self.outer, true),
+            self.section(zoom, zoom_half, false),
         ]
     }
 

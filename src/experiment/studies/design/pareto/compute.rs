@@ -50,13 +50,22 @@ pub struct FrontPoint {
     pub unconfirmed: Option<String>,
 }
 
-/// A front point confirmed by the sequential GP.
+/// A front point confirmed by the sequential GP, with what its simulated curve shows
+/// (as for `design_flight`: the peak, no inflow, the puff against its bound).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ConfirmedPoint {
     /// The confirmed sizes.
     pub design: crate::design::problem::DesignVector,
     /// Their simulated peak velocity, m/s.
     pub velocity: f64,
+    /// The smallest simulated Ū after the peak / the peak (no inflow: ≥ −ε).
+    pub inflow_ratio: f64,
+    /// The simulated puff duration (step to Ū_peak/e), s.
+    pub puff_duration: f64,
+    /// Simulated puff duration / response-time bound (≤ 1 + slack: met).
+    pub puff_ratio: Option<f64>,
+    /// ζ_min / ζ_sim (≤ 1 + slack: no inflow at ζ_min's margin).
+    pub damping_ratio: Option<f64>,
     /// Iterations of the sequential GP.
     pub iterations: usize,
     /// Coupled simulations run.
@@ -113,6 +122,17 @@ impl ParetoResult {
             .zip(&self.zeta_front)
             .filter_map(|(z, p)| p.solution.as_ref().map(|s| (*z, s.gp_velocity)))
             .collect()
+    }
+
+    /// Every front point of both sweeps, the response-time front first.
+    pub fn points(&self) -> impl Iterator<Item = &FrontPoint> {
+        self.time_front.iter().chain(&self.zeta_front)
+    }
+
+    /// Every confirmed point of both fronts with its GP optimum.
+    pub fn confirmed(&self) -> impl Iterator<Item = (&DesignSolution, &ConfirmedPoint)> {
+        self.points()
+            .filter_map(|p| p.solution.as_ref().zip(p.confirmed.as_ref()))
     }
 
     /// The velocity the flight design's Helmholtz limit costs against the most
@@ -206,15 +226,22 @@ fn confirm_point(
     seq: &SequentialSettings,
 ) -> (Option<ConfirmedPoint>, Option<String>) {
     match sequential::confirm(problem, gp, sim, seq, None) {
-        Ok(c) => (
-            Some(ConfirmedPoint {
-                design: c.design.design,
-                velocity: c.design.run.peak_velocity,
-                iterations: c.iterations.len() - 1,
-                simulations: c.simulations,
-            }),
-            None,
-        ),
+        Ok(c) => {
+            let ratios = c.ratios(problem);
+            (
+                Some(ConfirmedPoint {
+                    design: c.design.design,
+                    velocity: c.design.run.peak_velocity,
+                    inflow_ratio: c.design.run.inflow_ratio(),
+                    puff_duration: c.design.puff_duration(),
+                    puff_ratio: ratios.puff,
+                    damping_ratio: ratios.inflow,
+                    iterations: c.iterations.len() - 1,
+                    simulations: c.simulations,
+                }),
+                None,
+            )
+        }
         Err(e) => (None, Some(e.to_string())),
     }
 }

@@ -3,6 +3,7 @@
 //! requirement changed.
 
 mod compute;
+mod confirmed;
 mod estimate;
 mod figures;
 mod quantities;

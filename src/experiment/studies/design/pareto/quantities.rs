@@ -15,7 +15,7 @@ pub fn quantities(file: &ExperimentFile, spec: &DesignSpec, r: &ParetoResult) ->
 /// The quantities, ids under `prefix`; `k_base` is the flight design's response-time
 /// bound in burst periods.
 fn prefixed(prefix: &str, r: &ParetoResult, k_base: f64) -> Vec<Quantity> {
-    vec![
+    let mut q = vec![
         Quantity::new(
             format!("{prefix}.base_velocity_m_s"),
             r.base.gp_velocity,
@@ -46,5 +46,7 @@ fn prefixed(prefix: &str, r: &ParetoResult, k_base: f64) -> Vec<Quantity> {
             r.helmholtz_cost(),
             "-",
         ),
-    ]
+    ];
+    q.extend(super::confirmed::quantities(prefix, r));
+    q
 }

@@ -67,5 +67,6 @@ First infeasible point of the {what} sweep ({} {unit}): {msg}.",
             sig(100.0 * cost, 3)
         );
     }
+    md.push_str(&super::confirmed::report(r));
     md
 }
