@@ -89,9 +89,10 @@ pub(super) fn report(r: &ParetoResult) -> String {
          optimum: {} points confirmed ({} coupled runs, at most {} iterations), {} unconfirmed (reasons in the \
          tables). On every confirmed point's simulated curve the smallest Ū after the peak is at least {} × the \
          peak (no inflow: ≥ 0), the puff lasts at most {} × its bound, and zeta_min/zeta_sim is at most {} \
-         (≤ 1 to the sequential GP's slack of 0.1 %: the simulated Helmholtz margin holds). The simulated \
-         optimum is {} to {} × the GP's estimate at its own optimum: the coupled model's front lies that far \
-         below the GP's.\n",
+         (both ≤ 1 to the sequential GP's constraint_tolerance: the simulated puff bound and Helmholtz margin \
+         hold). The confirmed design's simulated Ū is {} to {} × the GP's estimate at the point's optimum: \
+         below it where the GP's instantaneous deflection (Eq. 29) is optimistic, above it where the GP's \
+         Eq. 20 damping bound is stricter than the simulated onset of inflow.\n",
         s.confirmed,
         s.simulations,
         s.most_iterations,
