@@ -174,6 +174,20 @@ pub struct RunOptions {
     pub permittivity: Option<f64>,
 }
 
+/// The steps of a run on `grid`, or the error of a run over `settings`' budget.
+fn budgeted_steps(grid: &TimeGrid, settings: &SimulationSettings) -> Result<u64> {
+    let total = (grid.duration / grid.dt).round().max(1.0) as u64;
+    match settings.max_steps_per_run.filter(|&b| total > b) {
+        Some(budget) => Err(crate::error::ModelError::StepBudget {
+            steps: total,
+            budget,
+            dt: grid.dt,
+            duration: grid.duration,
+        }),
+        None => Ok(total),
+    }
+}
+
 /// Simulates design `x` of `problem` under its voltage step on `grid`.
 pub fn run_design(
     problem: &DesignProblem,
@@ -197,15 +211,7 @@ pub fn run_design_cancellable(
     options: &RunOptions,
     stop: &dyn Fn() -> bool,
 ) -> Result<PuffRun> {
-    let total = (grid.duration / grid.dt).round().max(1.0) as u64;
-    if let Some(budget) = settings.max_steps_per_run.filter(|&b| total > b) {
-        return Err(crate::error::ModelError::StepBudget {
-            steps: total,
-            budget,
-            dt: grid.dt,
-            duration: grid.duration,
-        });
-    }
+    let total = budgeted_steps(grid, settings)?;
     let r = &problem.requirements;
     let device = problem.device(x)?;
     let mut config = SimulationConfig::new(grid.dt);

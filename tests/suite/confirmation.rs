@@ -270,3 +270,23 @@ fn sequential_gp_reproduces_the_numerical_optimum_of_fig7_within_one_percent() {
         );
     }
 }
+
+/// The slip design's Knudsen comparison (`compare_max_knudsen = 0.01`): the design it
+/// confirms keeps Kn = λ/(2R_o) ≤ 0.01, and relaxing the bound to 0.1 does not lower the
+/// confirmed velocity (beyond the sequential GP's tolerance).
+#[test]
+fn slip_design_splits_its_gain_between_the_bound_and_the_slip() {
+    let r = compute_result(&load_experiment("design_flight_slip.toml")).expect("confirmed");
+    let k = r.knudsen_comparison.as_ref().expect("comparison");
+    let c = r.confirmation.as_ref().expect("confirmation");
+    assert_eq!(k.max_knudsen, 0.01);
+    let problem = microjet::design::DesignProblem::new(r.requirements.clone()).expect("problem");
+    let kn = problem.evaluate(&k.design).expect("evaluate").knudsen;
+    assert!(kn <= 0.01 * (1.0 + 1e-6), "Kn = {kn}");
+    let relaxed = c.design.run.peak_velocity;
+    assert!(
+        relaxed >= k.velocity * (1.0 - 0.005),
+        "{relaxed} vs {}",
+        k.velocity
+    );
+}

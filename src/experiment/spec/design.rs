@@ -277,6 +277,12 @@ impl DesignSpec {
                     "only study = \"actuator\" runs the local search",
                 );
             }
+            if conf.compare_max_knudsen.is_some() && self.study != DesignStudy::Actuator {
+                c.push(
+                    "design.confirmation.compare_max_knudsen",
+                    "only study = \"actuator\" runs the Knudsen-bound comparison",
+                );
+            }
         }
         if self.power.is_some() {
             if self.study != DesignStudy::Actuator {

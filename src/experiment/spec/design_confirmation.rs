@@ -30,6 +30,10 @@ pub struct DesignConfirmationSpec {
     pub kkt_tolerance: f64,
     /// `actuator` study: the local search's step in ln x (none: no local search).
     pub local_search_step: Option<f64>,
+    /// `actuator` study: confirm the design again with this Knudsen bound in place of the
+    /// requirement's, to separate what the bound buys from what the orifice model buys
+    /// (none: no comparison).
+    pub compare_max_knudsen: Option<f64>,
 }
 
 fn default_iterations() -> usize {
@@ -100,6 +104,14 @@ impl DesignConfirmationSpec {
             c.push(
                 "design.confirmation.local_search_step",
                 format!("is {step}; must be in (0, 0.2] (a step in ln x)"),
+            );
+        }
+        if let Some(kn) = self.compare_max_knudsen
+            && !(kn > 0.0 && kn <= 1.0)
+        {
+            c.push(
+                "design.confirmation.compare_max_knudsen",
+                format!("is {kn}; must be in (0, 1] (a Knudsen number)"),
             );
         }
     }

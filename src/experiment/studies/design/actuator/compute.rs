@@ -38,6 +38,43 @@ pub struct ActuatorResult {
     pub local_search: Option<LocalSearch>,
     /// The array's power budget, if asked.
     pub power: Option<PowerBudget>,
+    /// The design confirmed with `compare_max_knudsen` as the Knudsen bound, if asked.
+    pub knudsen_comparison: Option<KnudsenComparison>,
+}
+
+/// The confirmed design of the same model under another Knudsen bound.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KnudsenComparison {
+    /// The Knudsen bound it was confirmed with.
+    pub max_knudsen: f64,
+    /// Its sizes.
+    pub design: crate::design::problem::DesignVector,
+    /// Its simulated peak velocity, m/s.
+    pub velocity: f64,
+    /// Iterations of its sequential GP.
+    pub iterations: usize,
+}
+
+/// The file's problem confirmed again with the Knudsen bound `kn` (`compare_max_knudsen`).
+fn knudsen_comparison(
+    ctx: &Context<'_>,
+    spec: &DesignSpec,
+    p: &DesignProblem,
+    kn: f64,
+) -> Result<Option<KnudsenComparison>, StudyError> {
+    let exp = ctx.experiment;
+    let mut req = p.requirements.clone();
+    req.max_knudsen = Some(kn);
+    let q = DesignProblem::with_laws(req, p.laws);
+    let gp = solve(exp, &q)?;
+    Ok(
+        confirm(exp, spec, &q, &gp, None)?.map(|c| KnudsenComparison {
+            max_knudsen: kn,
+            design: c.design.design,
+            velocity: c.design.run.peak_velocity,
+            iterations: c.iterations.len() - 1,
+        }),
+    )
 }
 
 impl ActuatorResult {
@@ -82,6 +119,30 @@ fn power_ceramic(
     Ok(Some((power.piezoceramic.clone(), piezo)))
 }
 
+/// The brute-force check of `[design.brute_force]` (None without it).
+fn brute(
+    ctx: &Context<'_>,
+    spec: &DesignSpec,
+    p: &DesignProblem,
+) -> Result<Option<BruteForceResult>, StudyError> {
+    let Some(bf) = &spec.brute_force else {
+        return Ok(None);
+    };
+    let settings = BruteForceSettings {
+        points_per_axis: bf.points_per_axis,
+        levels: bf.levels,
+        shrink: bf.shrink,
+    };
+    let stop = || ctx.cancelled();
+    match brute_force_cancellable(p, &settings, &stop) {
+        Ok(b) => Ok(Some(b)),
+        Err(crate::design::DesignError::Cancelled) => {
+            Err(StudyError::Cancelled(ctx.experiment.file.id.clone()))
+        }
+        Err(e) => Err(design_error(ctx.experiment, e)),
+    }
+}
+
 /// Runs the actuator design study.
 pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, StudyError> {
     let exp = ctx.experiment;
@@ -90,24 +151,7 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
     let p = problem(exp)?;
     let sol = solve(exp, &p)?;
     ctx.progress.advance(1);
-    let brute_force = match &spec.brute_force {
-        Some(bf) => {
-            let settings = BruteForceSettings {
-                points_per_axis: bf.points_per_axis,
-                levels: bf.levels,
-                shrink: bf.shrink,
-            };
-            let stop = || ctx.cancelled();
-            match brute_force_cancellable(&p, &settings, &stop) {
-                Ok(b) => Some(b),
-                Err(crate::design::DesignError::Cancelled) => {
-                    return Err(StudyError::Cancelled(f.id.clone()));
-                }
-                Err(e) => return Err(design_error(exp, e)),
-            }
-        }
-        None => None,
-    };
+    let brute_force = brute(ctx, spec, &p)?;
     ctx.progress.advance(1);
     let sim = simulation_settings(f, spec);
     let stop = || ctx.cancelled();
@@ -157,6 +201,14 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
         }
         _ => None,
     };
+    let knudsen_comparison = match spec
+        .confirmation
+        .as_ref()
+        .and_then(|c| c.compare_max_knudsen)
+    {
+        Some(kn) => knudsen_comparison(ctx, spec, &p, kn)?,
+        None => None,
+    };
     ctx.progress.advance(1);
     Ok(ActuatorResult {
         requirements: p.requirements.clone(),
@@ -166,5 +218,6 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ActuatorResult, S
         confirmation,
         local_search,
         power,
+        knudsen_comparison,
     })
 }

@@ -6,10 +6,11 @@ mod compute;
 mod confirmation;
 mod estimate;
 mod figures;
+mod knudsen;
 mod quantities;
 mod report;
 
-pub use compute::ActuatorResult;
+pub use compute::{ActuatorResult, KnudsenComparison};
 
 use crate::experiment::spec::DesignSpec;
 

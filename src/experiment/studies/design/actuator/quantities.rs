@@ -66,5 +66,6 @@ fn prefixed(prefix: &str, r: &ActuatorResult) -> Vec<Quantity> {
         }
     }
     q.extend(super::confirmation::quantities(&n, r));
+    q.extend(super::knudsen::quantities(&n, r));
     q
 }

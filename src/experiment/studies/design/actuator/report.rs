@@ -19,6 +19,7 @@ pub fn report(_: &ExperimentFile, spec: &DesignSpec, r: &ActuatorResult) -> Stri
         simulated_check(&mut md, r, s, inflow);
     }
     super::confirmation::report(&mut md, spec, r);
+    super::knudsen::report(&mut md, r);
     md
 }
 
