@@ -8,13 +8,17 @@
 //! model (the sequential GP, `microjet::design::sequential`): the binary prints every
 //! iteration, the confirmed design with its simulated velocity and no-inflow margin,
 //! the local search and, with `[design.power]`, the array's power per m² against the
-//! drag power; the JSON holds all of it. Nothing is written when any step fails.
+//! drag power, and for a no-slip orifice the slip option (the same problem confirmed with
+//! a Maxwell-slip wall, at the slip model's Knudsen bound 0.1 and at the file's); the JSON
+//! holds all of it. Nothing is written when any step fails.
 
 use anyhow::{Context as _, Result};
 use clap::Parser;
 use microjet::design::{confirmation_report as confirmed, report};
 use microjet::experiment::spec::DesignStudy;
-use microjet::experiment::studies::design::actuator::{ActuatorResult, compute_result};
+use microjet::experiment::studies::design::actuator::{
+    ActuatorResult, KnudsenComparison, SlipOption, compute_result, slip_option,
+};
 use microjet::experiment::{self, studies};
 use microjet::output::write_atomic;
 use std::path::PathBuf;
@@ -57,6 +61,38 @@ fn print_confirmation(
     }
 }
 
+/// Prints the slip option against the file's confirmed (no-slip) design.
+fn print_slip_option(r: &ActuatorResult, slip: &SlipOption) {
+    let Some(base) = r.confirmation.as_ref().map(|c| &c.design) else {
+        return;
+    };
+    let (u0, r0) = (base.run.peak_velocity, base.design.orifice_radius);
+    let line = |what: &str, k: &KnudsenComparison| {
+        println!(
+            "  {what} (Kn <= {}): R_o = {:.3} µm ({:+.1} %), simulated peak U = {:.3} m/s ({:+.1} %), {} iterations",
+            k.max_knudsen,
+            k.design.orifice_radius * 1e6,
+            100.0 * (k.design.orifice_radius / r0 - 1.0),
+            k.velocity,
+            100.0 * (k.velocity / u0 - 1.0),
+            k.iterations
+        );
+    };
+    println!(
+        "\nThe slip option (Maxwell slip at the orifice wall, σ = {}; against this design's R_o = {:.3} µm, U = {:.3} m/s):",
+        slip.accommodation,
+        r0 * 1e6,
+        u0
+    );
+    if let Some(k) = &slip.at_file_bound {
+        line("slip physics at this file's Knudsen bound", k);
+    }
+    line(
+        "slip with the Knudsen bound relaxed to the slip model's",
+        &slip.relaxed,
+    );
+}
+
 fn main() -> Result<()> {
     let args = Args::parse();
     let exp = experiment::load(&args.file)?;
@@ -80,13 +116,23 @@ fn main() -> Result<()> {
             .and_then(|s| s.confirmation.as_ref())
             .map_or(0.0, |c| c.tolerance);
         print_confirmation(&problem, &r, tolerance);
+        let slip = slip_option(&exp).with_context(|| {
+            format!("{}: the slip option does not confirm", args.file.display())
+        })?;
+        if let Some(slip) = &slip {
+            print_slip_option(&r, slip);
+        }
         println!(
-            "\n(actuator study with confirmation: {:.2} s wall)",
+            "\n(actuator study with confirmation and its slip option: {:.2} s wall)",
             start.elapsed().as_secs_f64()
         );
-        Some(r)
+        Some((r, slip))
     } else {
         None
+    };
+    let (confirmation, slip) = match confirmation {
+        Some((r, slip)) => (Some(r), slip),
+        None => (None, None),
     };
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
@@ -99,6 +145,7 @@ fn main() -> Result<()> {
         "confirmation": confirmation.as_ref().and_then(|r| r.confirmation.as_ref()),
         "local_search": confirmation.as_ref().and_then(|r| r.local_search.as_ref()),
         "power": confirmation.as_ref().and_then(|r| r.power.as_ref()),
+        "slip_option": &slip,
     }))?;
     let files = [
         (format!("{id}.design.json"), json + "\n"),

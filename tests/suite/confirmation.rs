@@ -290,3 +290,46 @@ fn slip_design_splits_its_gain_between_the_bound_and_the_slip() {
         k.velocity
     );
 }
+
+/// The `design` binary's slip option of `design_flight` (a Maxwell-slip wall, σ = 1,
+/// under Kn ≤ 0.1 and under the file's 0.01) is what `design_flight_slip.toml` confirms
+/// as a file: the same designs and simulated velocities, to the round-off of two
+/// identical computations; a file whose orifice already slips has no slip option.
+#[test]
+fn the_slip_option_of_design_flight_is_the_slip_study() {
+    use microjet::experiment::studies::design::actuator::slip_option;
+    let option = slip_option(&load_experiment("design_flight.toml"))
+        .expect("confirmed")
+        .expect("a no-slip design has a slip option");
+    let slip = compute_result(&load_experiment("design_flight_slip.toml")).expect("confirmed");
+    let c = slip.confirmation.as_ref().expect("confirmation");
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-9;
+    assert_eq!(option.relaxed.max_knudsen, 0.1);
+    assert!(close(option.relaxed.velocity, c.design.run.peak_velocity));
+    assert!(close(
+        option.relaxed.design.orifice_radius,
+        c.design.design.orifice_radius
+    ));
+    let at_file = option
+        .at_file_bound
+        .as_ref()
+        .expect("the file's Kn bound is 0.01");
+    let k = slip.knudsen_comparison.as_ref().expect("comparison");
+    assert_eq!(at_file.max_knudsen, 0.01);
+    assert!(close(at_file.velocity, k.velocity), "{at_file:?} vs {k:?}");
+    // The slip physics alone raises the velocity at the same Kn bound.
+    let base = compute_result(&load_experiment("design_flight.toml")).expect("confirmed");
+    let u0 = base
+        .confirmation
+        .as_ref()
+        .expect("confirmed")
+        .design
+        .run
+        .peak_velocity;
+    assert!(at_file.velocity > u0 * 1.01, "{} vs {u0}", at_file.velocity);
+    assert!(
+        slip_option(&load_experiment("design_flight_slip.toml"))
+            .expect("runs")
+            .is_none()
+    );
+}

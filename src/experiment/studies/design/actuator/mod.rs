@@ -9,8 +9,10 @@ mod figures;
 mod knudsen;
 mod quantities;
 mod report;
+mod slip_option;
 
 pub use compute::{ActuatorResult, KnudsenComparison};
+pub use slip_option::{SLIP_OPTION_ACCOMMODATION, SlipOption, slip_option};
 
 use crate::experiment::spec::DesignSpec;
 
