@@ -333,3 +333,57 @@ fn the_slip_option_of_design_flight_is_the_slip_study() {
             .is_none()
     );
 }
+
+/// The Pareto fronts' continuation (`sequential::confirm_from`): started at a confirmed
+/// fixed point, the sequential GP stays there (the same sizes to the conic solver's
+/// resolution, ~1e-9: its one corrected solve lands there; one iteration, fewer runs); started from the flight design for a neighbouring problem (ζ_min = 1.2
+/// instead of 1), it reaches that problem's design from its own GP optimum to within the
+/// sequential GP's tolerance, with fewer coupled runs.
+#[test]
+fn a_warm_start_reaches_the_same_fixed_point_with_fewer_runs() {
+    use microjet::design::DesignProblem;
+    use microjet::design::sequential::{WarmStart, confirm, confirm_from};
+    use microjet::experiment::studies::design::{
+        problem, sequential_settings, simulation_settings,
+    };
+    let exp = load_experiment("design_flight.toml");
+    let spec = exp.file.design.as_ref().expect("[design]");
+    let sim = simulation_settings(&exp.file, spec).expect("verification");
+    let seq = sequential_settings(spec).expect("confirmation");
+    let p = problem(&exp).expect("problem");
+    let gp = p.solve().expect("optimum");
+    let cold = confirm(&p, &gp, &sim, &seq, None).expect("confirmed");
+    let warm = WarmStart::from_confirmed(&cold);
+    let again = confirm_from(&p, &gp, Some(&warm), &sim, &seq, None).expect("confirmed");
+    for (a, b) in again
+        .design
+        .design
+        .to_array()
+        .iter()
+        .zip(cold.design.design.to_array())
+    {
+        assert!((a / b - 1.0).abs() < 1e-8, "{a} vs {b}");
+    }
+    assert_eq!(again.iterations.len() - 1, 1);
+    assert!(again.simulations < cold.simulations);
+    let mut req = p.requirements.clone();
+    req.min_damping_ratio = Some(1.2);
+    let q = DesignProblem::with_laws(req, p.laws);
+    let gp_q = q.solve().expect("optimum");
+    let from_gp = confirm(&q, &gp_q, &sim, &seq, None).expect("confirmed");
+    let continued = confirm_from(&q, &gp_q, Some(&warm), &sim, &seq, None).expect("confirmed");
+    let (u_gp, u_warm) = (
+        from_gp.design.run.peak_velocity,
+        continued.design.run.peak_velocity,
+    );
+    assert!(
+        (u_warm / u_gp - 1.0).abs() < seq.tolerance,
+        "{u_warm} vs {u_gp}"
+    );
+    assert!(
+        continued.simulations < from_gp.simulations,
+        "{} vs {} runs",
+        continued.simulations,
+        from_gp.simulations
+    );
+}

@@ -311,10 +311,29 @@ pub fn simulate_design(
     })
 }
 
+/// Where a sequential GP starts instead of its GP optimum: a design confirmed for a
+/// neighbouring problem (a Pareto front's previous point), and that design's simulated
+/// Helmholtz threshold as the first guess of the threshold search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WarmStart {
+    /// The starting sizes (within the problem's bounds).
+    pub design: DesignVector,
+    /// Its simulated threshold radius, m, when it has one.
+    pub threshold_radius: Option<f64>,
+}
+
+impl WarmStart {
+    /// The warm start from a confirmed design.
+    pub fn from_confirmed(c: &Confirmation) -> WarmStart {
+        WarmStart {
+            design: c.design.design,
+            threshold_radius: c.design.threshold.map(|t| t.radius),
+        }
+    }
+}
+
 /// Runs the sequential GP from the GP optimum `gp` of `problem` (module docs).
 /// `permittivity` is the PZT's free relative permittivity ε₃₃ᵀ/ε₀, for the energies of the runs.
-// A little over 80 lines: the iteration loop of the module docs (solve, simulate,
-// fit, accept or shrink, test convergence) kept in one place.
 pub fn confirm(
     problem: &DesignProblem,
     gp: &DesignSolution,
@@ -322,10 +341,27 @@ pub fn confirm(
     s: &SequentialSettings,
     permittivity: Option<f64>,
 ) -> Result<Confirmation, DesignError> {
+    confirm_from(problem, gp, None, sim, s, permittivity)
+}
+
+/// [`confirm`], started from `start` when given (iteration 0 is then that design, its
+/// prediction the uncorrected GP's velocity there). The fixed point it reaches is a KKT
+/// point of the simulated problem as from the GP optimum; where the simulated problem
+/// has several, a warm start finds the one near `start`.
+// A little over 80 lines: the iteration loop of the module docs (solve, simulate,
+// fit, accept or shrink, test convergence) kept in one place.
+pub fn confirm_from(
+    problem: &DesignProblem,
+    gp: &DesignSolution,
+    start: Option<&WarmStart>,
+    sim: &SimulationSettings,
+    s: &SequentialSettings,
+    permittivity: Option<f64>,
+) -> Result<Confirmation, DesignError> {
     s.validate()?;
     let counter = Counter::default();
-    let mut centre = simulate_design(problem, &gp.design, sim, s, None, permittivity, &counter)?;
-    let mut iterations = vec![Iteration::new(0, &centre, gp.gp_velocity, problem)];
+    let mut centre = first_iterate(problem, gp, start, sim, s, permittivity, &counter)?;
+    let mut iterations = vec![first_iteration(problem, gp, start, &centre)];
     let mut rho = s.trust_radius;
     let mut previous: Option<(DesignVector, [f64; DESIGN_VARIABLES], f64)> = None;
     for k in 1..=s.max_iterations {
@@ -402,6 +438,34 @@ pub fn confirm(
             .ln()
             .abs(),
     })
+}
+
+/// Iteration 0's record: a warm start's prediction is the uncorrected GP's velocity there.
+fn first_iteration(
+    problem: &DesignProblem,
+    gp: &DesignSolution,
+    start: Option<&WarmStart>,
+    centre: &SimulatedDesign,
+) -> Iteration {
+    let predicted = match start {
+        Some(_) => centre.performance.velocity,
+        None => gp.gp_velocity,
+    };
+    Iteration::new(0, centre, predicted, problem)
+}
+
+/// Iteration 0 simulated: the GP optimum, or the warm start with its threshold guess.
+fn first_iterate(
+    problem: &DesignProblem,
+    gp: &DesignSolution,
+    start: Option<&WarmStart>,
+    sim: &SimulationSettings,
+    s: &SequentialSettings,
+    permittivity: Option<f64>,
+    counter: &Counter,
+) -> crate::error::Result<SimulatedDesign> {
+    let (x0, guess) = start.map_or((gp.design, None), |w| (w.design, w.threshold_radius));
+    simulate_design(problem, &x0, sim, s, guess, permittivity, counter)
 }
 
 fn finish(

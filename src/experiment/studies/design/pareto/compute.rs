@@ -1,18 +1,20 @@
 //! The Pareto computation: the flight problem solved once as given and again along two
 //! sweeps, of the response-time bound and of ζ_min (infeasible points kept with their
 //! reason); with `[design.confirmation]` every feasible point is confirmed by the
-//! coupled model (the sequential GP), points it cannot meet kept with their reason.
+//! coupled model (the sequential GP, continued along each front from the previous
+//! confirmed point), points it cannot meet kept with their reason.
 
+use crate::design::plate_law::PlateLaws;
 use crate::design::problem::{DesignProblem, Requirements};
-use crate::design::sequential::{self, SequentialSettings};
+use crate::design::sequential::{self, SequentialSettings, WarmStart};
 use crate::design::verify::SimulationSettings;
 use crate::design::{DesignError, DesignSolution, GpError};
 use crate::experiment::spec::DesignSpec;
-use crate::experiment::studies::common::par_map;
 use crate::experiment::studies::design::{
     SOLVER_RESOLUTION, design_error, requirements, sequential_settings, simulation_settings, solve,
 };
 use crate::experiment::{Context, StudyError};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// Every number the Pareto study found.
@@ -68,8 +70,11 @@ pub struct ConfirmedPoint {
     pub damping_ratio: Option<f64>,
     /// Iterations of the sequential GP.
     pub iterations: usize,
-    /// Coupled simulations run.
+    /// Coupled simulations run (with a failed warm start's, when it fell back).
     pub simulations: usize,
+    /// Whether it started from the previous point's confirmed design (else from its own
+    /// GP optimum).
+    pub warm_started: bool,
 }
 
 impl ParetoResult {
@@ -171,40 +176,24 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ParetoResult, Stu
     ctx.progress.set_total((times.len() + zetas.len()) as u64);
     let sim = simulation_settings(&exp.file, spec);
     let seq = sequential_settings(spec);
-    let run_one = |req: Requirements| -> Result<FrontPoint, StudyError> {
-        let problem = DesignProblem::with_laws(req, laws);
-        match problem.solve() {
-            Ok(s) => {
-                let (confirmed, unconfirmed) = match (&sim, &seq) {
-                    (Some(sim), Some(seq)) => confirm_point(&problem, &s, sim, seq),
-                    _ => (None, None),
-                };
-                Ok(FrontPoint {
-                    solution: Some(s),
-                    infeasible: None,
-                    confirmed,
-                    unconfirmed,
-                })
-            }
-            Err(e @ DesignError::Program(GpError::Infeasible { .. })) => Ok(FrontPoint {
-                solution: None,
-                infeasible: Some(e.to_string()),
-                confirmed: None,
-                unconfirmed: None,
-            }),
-            Err(e) => Err(design_error(exp, e)),
-        }
+    let confirmation = sim.as_ref().zip(seq.as_ref());
+    let with = |edit: &dyn Fn(&mut Requirements, f64), values: &[f64]| -> Vec<Requirements> {
+        values
+            .iter()
+            .map(|&v| {
+                let mut r = base.clone();
+                edit(&mut r, v);
+                r
+            })
+            .collect()
     };
-    let time_front = par_map(ctx, &times, |&k| {
-        let mut r = base.clone();
-        r.max_response_time = Some(k * burst_period);
-        run_one(r)
-    })?;
-    let zeta_front = par_map(ctx, &zetas, |&z| {
-        let mut r = base.clone();
-        r.min_damping_ratio = Some(z);
-        run_one(r)
-    })?;
+    let time_reqs = with(&|r, k| r.max_response_time = Some(k * burst_period), &times);
+    let zeta_reqs = with(&|r, z| r.min_damping_ratio = Some(z), &zetas);
+    let (time_front, zeta_front) = rayon::join(
+        || front(ctx, &time_reqs, laws, confirmation),
+        || front(ctx, &zeta_reqs, laws, confirmation),
+    );
+    let (time_front, zeta_front) = (time_front?, zeta_front?);
     Ok(ParetoResult {
         base: base_sol,
         base_response_time: base.max_response_time,
@@ -217,31 +206,92 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ParetoResult, Stu
     })
 }
 
-/// The sequential GP from a front point's optimum: the confirmed point, or why there is
-/// none (a point the coupled model cannot meet stays on the GP's front with its reason).
+/// One front: the GP at every point (in parallel), then, with confirmation, the
+/// sequential GP point after point along the front, each started from the last design
+/// it confirmed (continuation: neighbouring problems share most of their fixed point, so
+/// a warm start needs fewer iterations than the point's own GP optimum, which is the
+/// start when there is no confirmed neighbour yet or the warm start fails).
+fn front(
+    ctx: &Context<'_>,
+    reqs: &[Requirements],
+    laws: PlateLaws,
+    confirmation: Option<(&SimulationSettings, &SequentialSettings)>,
+) -> Result<Vec<FrontPoint>, StudyError> {
+    let solved: Vec<(DesignProblem, Result<DesignSolution, DesignError>)> = reqs
+        .par_iter()
+        .map(|r| {
+            let problem = DesignProblem::with_laws(r.clone(), laws);
+            let solution = problem.solve();
+            (problem, solution)
+        })
+        .collect();
+    let mut warm: Option<WarmStart> = None;
+    let mut points = Vec::with_capacity(reqs.len());
+    for (problem, solution) in solved {
+        ctx.check_cancelled()?;
+        let point = match solution {
+            Ok(s) => {
+                let (confirmed, unconfirmed) = match confirmation {
+                    Some((sim, seq)) => {
+                        let (point, start) = confirm_point(&problem, &s, warm.as_ref(), sim, seq);
+                        warm = start.or(warm);
+                        point
+                    }
+                    None => (None, None),
+                };
+                FrontPoint {
+                    solution: Some(s),
+                    infeasible: None,
+                    confirmed,
+                    unconfirmed,
+                }
+            }
+            Err(e @ DesignError::Program(GpError::Infeasible { .. })) => FrontPoint {
+                solution: None,
+                infeasible: Some(e.to_string()),
+                confirmed: None,
+                unconfirmed: None,
+            },
+            Err(e) => return Err(design_error(ctx.experiment, e)),
+        };
+        ctx.progress.advance(1);
+        points.push(point);
+    }
+    Ok(points)
+}
+
+/// The sequential GP of a front point, from `warm` when given (and from the point's own
+/// GP optimum `gp` when that fails): the confirmed point, or why there is none (a point
+/// the coupled model cannot meet stays on the GP's front with its reason), and the warm
+/// start it offers the next point.
 fn confirm_point(
     problem: &DesignProblem,
     gp: &DesignSolution,
+    warm: Option<&WarmStart>,
     sim: &SimulationSettings,
     seq: &SequentialSettings,
-) -> (Option<ConfirmedPoint>, Option<String>) {
-    match sequential::confirm(problem, gp, sim, seq, None) {
+) -> ((Option<ConfirmedPoint>, Option<String>), Option<WarmStart>) {
+    let warm_result = warm.map(|w| sequential::confirm_from(problem, gp, Some(w), sim, seq, None));
+    let (result, warm_started) = match warm_result {
+        Some(Ok(c)) => (Ok(c), true),
+        _ => (sequential::confirm(problem, gp, sim, seq, None), false),
+    };
+    match result {
         Ok(c) => {
             let ratios = c.ratios(problem);
-            (
-                Some(ConfirmedPoint {
-                    design: c.design.design,
-                    velocity: c.design.run.peak_velocity,
-                    inflow_ratio: c.design.run.inflow_ratio(),
-                    puff_duration: c.design.puff_duration(),
-                    puff_ratio: ratios.puff,
-                    damping_ratio: ratios.inflow,
-                    iterations: c.iterations.len() - 1,
-                    simulations: c.simulations,
-                }),
-                None,
-            )
+            let point = ConfirmedPoint {
+                design: c.design.design,
+                velocity: c.design.run.peak_velocity,
+                inflow_ratio: c.design.run.inflow_ratio(),
+                puff_duration: c.design.puff_duration(),
+                puff_ratio: ratios.puff,
+                damping_ratio: ratios.inflow,
+                iterations: c.iterations.len() - 1,
+                simulations: c.simulations,
+                warm_started,
+            };
+            ((Some(point), None), Some(WarmStart::from_confirmed(&c)))
         }
-        Err(e) => (None, Some(e.to_string())),
+        Err(e) => ((None, Some(e.to_string())), None),
     }
 }

@@ -11,6 +11,8 @@ use std::fmt::Write;
 /// What the confirmed points of both fronts add up to.
 struct Summary {
     confirmed: usize,
+    /// Of them, started from the previous point's confirmed design.
+    warm_started: usize,
     unconfirmed: usize,
     simulations: usize,
     most_iterations: usize,
@@ -41,6 +43,7 @@ fn summary(r: &ParetoResult) -> Option<Summary> {
     let ratios = confirmed.iter().map(|(s, c)| c.velocity / s.gp_velocity);
     Some(Summary {
         confirmed: confirmed.len(),
+        warm_started: confirmed.iter().filter(|(_, c)| c.warm_started).count(),
         unconfirmed,
         simulations: confirmed.iter().map(|(_, c)| c.simulations).sum(),
         most_iterations: confirmed
@@ -85,8 +88,10 @@ pub(super) fn report(r: &ParetoResult) -> String {
         return String::new();
     };
     let mut md = format!(
-        "\n**Confirmed by the coupled model.** The sequential GP of `design_flight` from every feasible point's \
-         optimum: {} points confirmed ({} coupled runs, at most {} iterations), {} unconfirmed (reasons in the \
+        "\n**Confirmed by the coupled model.** The sequential GP of `design_flight` along each front, every \
+         feasible point started from the last design it confirmed on that front (continuation; from the point's \
+         own GP optimum when there is none yet or that start fails): {} points confirmed ({} of them from the \
+         previous point's design; {} coupled runs, at most {} iterations), {} unconfirmed (reasons in the \
          tables). On every confirmed point's simulated curve the smallest Ū after the peak is at least {} × the \
          peak (no inflow: ≥ 0), the puff lasts at most {} × its bound, and zeta_min/zeta_sim is at most {} \
          (both ≤ 1 to the sequential GP's constraint_tolerance: the simulated puff bound and Helmholtz margin \
@@ -94,6 +99,7 @@ pub(super) fn report(r: &ParetoResult) -> String {
          below it where the GP's instantaneous deflection (Eq. 29) is optimistic, above it where the GP's \
          Eq. 20 damping bound is stricter than the simulated onset of inflow.\n",
         s.confirmed,
+        s.warm_started,
         s.simulations,
         s.most_iterations,
         s.unconfirmed,
