@@ -254,18 +254,24 @@ fn duals_are_finite_difference_sensitivities() {
     assert!(checked >= 3, "only {checked} active constraints");
 }
 
-#[test]
-fn simulated_optimum_puffs_without_inflow_within_the_bound() {
-    let problem = DesignProblem::new(flight_requirements()).expect("problem");
-    let sol = problem.solve().expect("solvable");
-    let settings = SimulationSettings {
+/// The simulated check of the flight optimum: three response times at 200 steps per
+/// time scale, the paper's 20 orifice points, no step budget.
+fn puff_settings() -> SimulationSettings {
+    SimulationSettings {
         duration_response_times: 3.0,
         steps_per_time_scale: 200,
         orifice_nodes: 20,
         trace_points: 100,
         inflow_periods: 4.0,
         max_steps_per_run: None,
-    };
+    }
+}
+
+#[test]
+fn simulated_optimum_puffs_without_inflow_within_the_bound() {
+    let problem = DesignProblem::new(flight_requirements()).expect("problem");
+    let sol = problem.solve().expect("solvable");
+    let settings = puff_settings();
     let s = simulate(&problem, &sol, &settings).expect("simulation");
     let bound = problem.requirements.max_response_time.expect("bound");
     eprintln!(
@@ -303,14 +309,7 @@ fn simulated_optimum_puffs_without_inflow_within_the_bound() {
 fn a_run_over_the_step_budget_is_refused() {
     let problem = DesignProblem::new(flight_requirements()).expect("problem");
     let sol = problem.solve().expect("solvable");
-    let mut settings = SimulationSettings {
-        duration_response_times: 3.0,
-        steps_per_time_scale: 200,
-        orifice_nodes: 20,
-        trace_points: 100,
-        inflow_periods: 4.0,
-        max_steps_per_run: None,
-    };
+    let mut settings = puff_settings();
     let steps = simulate(&problem, &sol, &settings)
         .expect("simulation")
         .run
