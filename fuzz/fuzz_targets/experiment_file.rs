@@ -13,11 +13,13 @@
 use libfuzzer_sys::fuzz_target;
 use microjet::experiment::estimate::Limits;
 use microjet::experiment::load::{build_device, drive_amplitude};
+use microjet::experiment::spec::device::cavity_process;
 use microjet::experiment::spec::{DeviceSpec, Preset};
+use microjet::model::cavity::CavityProcess;
 use microjet::model::regime::{Conditions, regime_warnings};
 use std::path::Path;
 
-fn conditions(voltage: f64, nodes: usize) -> Conditions {
+fn conditions(voltage: f64, nodes: usize, process: CavityProcess) -> Conditions {
     Conditions {
         voltage,
         drive_frequency_hz: Some(1000.0),
@@ -25,6 +27,7 @@ fn conditions(voltage: f64, nodes: usize) -> Conditions {
         dt: Some(1e-6),
         diaphragm_nodes: nodes,
         gas: true,
+        cavity_process: process,
     }
 }
 
@@ -60,7 +63,7 @@ fuzz_target!(|data: &[u8]| {
             ..DeviceSpec::default()
         };
         if let Ok(device) = build_device(&spec, 12) {
-            let _ = regime_warnings(&device, &conditions(20.0, 12));
+            let _ = regime_warnings(&device, &conditions(20.0, 12, CavityProcess::Isothermal));
         }
         return;
     }
@@ -76,7 +79,9 @@ fuzz_target!(|data: &[u8]| {
             }
             if let Ok(device) = build_device(&f.device, f.grid.diaphragm_nodes) {
                 let v = drive_amplitude(&f.drive, &device);
-                let _ = regime_warnings(&device, &conditions(v, f.grid.diaphragm_nodes));
+                let process = cavity_process(&f.device).unwrap_or_default();
+                let c = conditions(v, f.grid.diaphragm_nodes, process);
+                let _ = regime_warnings(&device, &c);
             }
         }
         Err(e) => {
