@@ -55,6 +55,14 @@ pub struct Conditions {
     pub cavity_process: CavityProcess,
 }
 
+impl Conditions {
+    /// The drive frequency when it is a usable one (finite, positive), Hz.
+    fn drive_hz(&self) -> Option<f64> {
+        self.drive_frequency_hz
+            .filter(|f| f.is_finite() && *f > 0.0)
+    }
+}
+
 /// Every regime warning for `device` under `conditions`. Parts that cannot be
 /// computed (an invalid device is reported elsewhere) are skipped.
 pub fn regime_warnings(device: &Device, c: &Conditions) -> Vec<Warning> {
@@ -77,8 +85,7 @@ pub fn regime_warnings(device: &Device, c: &Conditions) -> Vec<Warning> {
         out.extend(deflection_warning(device, c, plate, mode.as_ref()));
     }
     if let Some(f_h) = helmholtz_hz {
-        let drive_hz = c.drive_frequency_hz.filter(|f| f.is_finite() && *f > 0.0);
-        let fastest_hz = drive_hz.map_or(f_h, |hz| hz.max(f_h));
+        let fastest_hz = c.drive_hz().map_or(f_h, |hz| hz.max(f_h));
         out.extend(thermal_warning(device, c.cavity_process, 1.0 / fastest_hz));
     }
     out
@@ -98,7 +105,7 @@ fn time_step_warnings(
     if let Some(f_h) = helmholtz_hz {
         periods.push(("dt_helmholtz", "Helmholtz (Eq. 13)", 1.0 / f_h));
     }
-    if let Some(f) = c.drive_frequency_hz.filter(|f| f.is_finite() && *f > 0.0) {
+    if let Some(f) = c.drive_hz() {
         periods.push(("dt_drive", "drive", 1.0 / f));
     }
     let Some(dt) = c.dt.filter(|dt| dt.is_finite() && *dt > 0.0) else {

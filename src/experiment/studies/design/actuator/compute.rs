@@ -55,6 +55,18 @@ pub struct KnudsenComparison {
     pub iterations: usize,
 }
 
+impl KnudsenComparison {
+    /// The design `c` confirmed under the Knudsen bound `max_knudsen`.
+    pub fn of(max_knudsen: f64, c: &Confirmation) -> KnudsenComparison {
+        KnudsenComparison {
+            max_knudsen,
+            design: c.design.design,
+            velocity: c.design.run.peak_velocity,
+            iterations: c.iterations.len() - 1,
+        }
+    }
+}
+
 /// The file's problem confirmed again with the Knudsen bound `kn` (`compare_max_knudsen`).
 fn knudsen_comparison(
     ctx: &Context<'_>,
@@ -67,14 +79,7 @@ fn knudsen_comparison(
     req.max_knudsen = Some(kn);
     let q = DesignProblem::with_laws(req, p.laws);
     let gp = solve(exp, &q)?;
-    Ok(
-        confirm(exp, spec, &q, &gp, None)?.map(|c| KnudsenComparison {
-            max_knudsen: kn,
-            design: c.design.design,
-            velocity: c.design.run.peak_velocity,
-            iterations: c.iterations.len() - 1,
-        }),
-    )
+    Ok(confirm(exp, spec, &q, &gp, None)?.map(|c| KnudsenComparison::of(kn, &c)))
 }
 
 impl ActuatorResult {

@@ -25,8 +25,9 @@ pub struct SlipOption {
 }
 
 /// The slip option of `experiment`'s actuator design with confirmation; None when its
-/// orifice already slips or it has no confirmation. The variant skips the local search
-/// and the power budget, which do not change the confirmed design.
+/// orifice already slips or it has no confirmation. The variant skips the brute-force
+/// cross-check, the local search and the power budget, which do not change the confirmed
+/// design.
 pub fn slip_option(experiment: &Experiment) -> Result<Option<SlipOption>, StudyError> {
     let f = &experiment.file;
     let Some(design) = f.design.as_ref().filter(|d| d.confirmation.is_some()) else {
@@ -43,6 +44,7 @@ pub fn slip_option(experiment: &Experiment) -> Result<Option<SlipOption>, StudyE
     if let Some(d) = variant.file.design.as_mut() {
         d.requirements.max_knudsen = Some(MAX_SLIP_KNUDSEN);
         d.power = None;
+        d.brute_force = None;
         if let Some(c) = d.confirmation.as_mut() {
             c.local_search_step = None;
             c.compare_max_knudsen = file_bound.filter(|&kn| kn < MAX_SLIP_KNUDSEN);
@@ -54,12 +56,7 @@ pub fn slip_option(experiment: &Experiment) -> Result<Option<SlipOption>, StudyE
     };
     Ok(Some(SlipOption {
         accommodation: SLIP_OPTION_ACCOMMODATION,
-        relaxed: KnudsenComparison {
-            max_knudsen: MAX_SLIP_KNUDSEN,
-            design: c.design.design,
-            velocity: c.design.run.peak_velocity,
-            iterations: c.iterations.len() - 1,
-        },
+        relaxed: KnudsenComparison::of(MAX_SLIP_KNUDSEN, &c),
         at_file_bound: r.knudsen_comparison,
     }))
 }

@@ -70,7 +70,8 @@ pub struct ConfirmedPoint {
     pub damping_ratio: Option<f64>,
     /// Iterations of the sequential GP.
     pub iterations: usize,
-    /// Coupled simulations run (with a failed warm start's, when it fell back).
+    /// Coupled simulations of the sequential GP that confirmed it (a failed warm start's
+    /// runs before the fallback are not counted).
     pub simulations: usize,
     /// Whether it started from the previous point's confirmed design (else from its own
     /// GP optimum).
