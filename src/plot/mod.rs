@@ -170,8 +170,10 @@ fn png_bytes(fig: &Figure, opts: &RenderOptions) -> Result<Vec<u8>, String> {
 /// than divided (an integer division per byte was most of the cost): written with indices
 /// and divisions it was 12 % of a whole `reproduce` run.
 fn downsample(rgb: &[u8], w: usize, h: usize, k: usize) -> Vec<u8> {
-    if k <= 1 {
-        return rgb.to_vec();
+    match k {
+        0 | 1 => return rgb.to_vec(),
+        2 => return halve(rgb, w, h),
+        _ => {}
     }
     let (ow, oh) = (w / k, h / k);
     let n = (k * k) as u32;
@@ -190,6 +192,32 @@ fn downsample(rgb: &[u8], w: usize, h: usize, k: usize) -> Vec<u8> {
             }
         }
         out.extend(sums.iter().map(|&sum| mean[sum as usize]));
+    }
+    out
+}
+
+/// [`downsample`] by 2, the factor every figure is drawn at: each pair of rows is summed
+/// into a row of u16 first (one contiguous pass the compiler vectorises), then pairs of
+/// pixels of that row are averaged. Same rounding as the general filter, (sum + 2)/4;
+/// the general path walks 3-byte pixels one at a time and was 3–5 % of a `reproduce` run.
+fn halve(rgb: &[u8], w: usize, h: usize) -> Vec<u8> {
+    let (ow, oh) = (w / 2, h / 2);
+    let mut out = vec![0u8; ow * oh * 3];
+    if ow == 0 {
+        return out;
+    }
+    let mut pair_sums = vec![0u16; ow * 6];
+    let bands = rgb.chunks_exact(w * 6);
+    for (out_row, band) in out.chunks_exact_mut(ow * 3).zip(bands) {
+        let (upper, lower) = band.split_at(w * 3);
+        for ((sum, &a), &b) in pair_sums.iter_mut().zip(upper).zip(lower) {
+            *sum = u16::from(a) + u16::from(b);
+        }
+        for (pixel, s) in out_row.chunks_exact_mut(3).zip(pair_sums.chunks_exact(6)) {
+            pixel[0] = ((s[0] + s[3] + 2) >> 2) as u8;
+            pixel[1] = ((s[1] + s[4] + 2) >> 2) as u8;
+            pixel[2] = ((s[2] + s[5] + 2) >> 2) as u8;
+        }
     }
     out
 }
@@ -281,7 +309,14 @@ mod tests {
 
     #[test]
     fn downsample_matches_the_box_filter_by_indices() {
-        for (w, h, k) in [(8, 6, 2), (9, 7, 2), (12, 9, 3), (5, 5, 1)] {
+        for (w, h, k) in [
+            (8, 6, 2),
+            (9, 7, 2),
+            (1, 3, 2),
+            (2, 2, 2),
+            (12, 9, 3),
+            (5, 5, 1),
+        ] {
             let rgb: Vec<u8> = (0..w * h * 3).map(|i| (i * 37 % 251) as u8).collect();
             let expected = if k == 1 {
                 rgb.clone()
@@ -290,5 +325,8 @@ mod tests {
             };
             assert_eq!(downsample(&rgb, w, h, k), expected, "{w}×{h}, k = {k}");
         }
+        // The largest sums: four 255s round to 255, and no u16 sum overflows.
+        let white = vec![255u8; 6 * 4 * 3];
+        assert_eq!(downsample(&white, 6, 4, 2), vec![255u8; 3 * 2 * 3]);
     }
 }

@@ -44,6 +44,11 @@ fn encode(
     // them about as small as the balanced level at a fraction of its time (measured on
     // `reproduce`'s figures: see the README's speed section).
     encoder.set_compression(png::Compression::Fast);
+    // One filter for every row instead of the adaptive choice among five: on the 40
+    // figures of `reproduce`, Paeth alone makes files 3 % larger (8.58 vs 8.31 MB) and
+    // encodes them 7× faster (80 vs 575 ms; Up and Sub are faster still but 2.6–2.8×
+    // larger). The pixels are the same either way: PNG filters are lossless.
+    encoder.set_filter(png::Filter::Paeth);
     let mut writer = encoder.write_header().ok()?;
     writer.write_image_data(pixels).ok()?;
     writer.finish().ok()?;

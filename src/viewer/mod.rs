@@ -11,6 +11,7 @@
 
 pub mod catalog;
 mod controls;
+mod legend;
 pub mod params;
 pub mod plot;
 pub mod runner;

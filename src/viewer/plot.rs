@@ -5,6 +5,7 @@
 //! decade grid lines and tick labels and hover values converted back: what the user
 //! reads is always the figure's own value in the axis' unit.
 
+use super::legend::legend_corner;
 use crate::figure::{Axis, Figure, MARKER_COLOR, Marker, Panel, SeriesStyle, palette_color};
 use egui::{Color32, Role, Ui, WidgetInfo};
 use egui_plot::{
@@ -17,7 +18,7 @@ fn color(rgb: [u8; 3]) -> Color32 {
 }
 
 /// Axis coordinate of a value: log10 on a log axis (None where the log is undefined).
-fn to_plot(axis: &Axis, v: f64) -> Option<f64> {
+pub(super) fn to_plot(axis: &Axis, v: f64) -> Option<f64> {
     if !v.is_finite() {
         None
     } else if axis.log {
@@ -184,7 +185,7 @@ fn panel_plot<'a>(panel: &Panel, id: &str, width: f32, height: f32) -> Plot<'a> 
     let mut plot = Plot::new(id)
         .width(width)
         .height(height)
-        .legend(Legend::default())
+        .legend(Legend::default().position(legend_corner(panel, width, height)))
         .x_axis_label(xl.clone())
         .y_axis_label(yl.clone())
         .label_formatter(move |pos| {
