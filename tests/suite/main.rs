@@ -15,6 +15,7 @@ mod coupling_oracle;
 mod design;
 mod energy;
 mod flight_device;
+mod fuzz_bodies;
 mod interrupt;
 mod library;
 mod orifice;
