@@ -387,3 +387,61 @@ fn a_warm_start_reaches_the_same_fixed_point_with_fewer_runs() {
         from_gp.simulations
     );
 }
+
+/// The Pareto study's nesting rule (`pareto/front.rs`) on a short response-time sweep
+/// across the edge of what the coupled model meets (1.18–2.36 µs, 5 bounds): the bounds
+/// it meets are confirmed, the loosest it cannot meet is attempted (the sequential GP's
+/// "cannot meet" verdict, with its runs), the tighter one is reported not attempted
+/// (0 runs) with that looser bound named; every point's runs are in the table.
+#[test]
+fn a_bound_tighter_than_one_the_coupled_model_cannot_meet_is_not_attempted() {
+    use microjet::experiment::spec::RangeSpec;
+    let mut exp = load_experiment("design_pareto.toml");
+    if let Some(p) = exp.file.design.as_mut().and_then(|d| d.pareto.as_mut()) {
+        p.response_time_burst_periods = RangeSpec {
+            from: 0.05,
+            to: 0.1,
+            points: 5,
+            log: true,
+        };
+        p.min_damping_ratio = RangeSpec {
+            from: 0.5,
+            to: 1.0,
+            points: 2,
+            log: false,
+        };
+    }
+    let out = run_study(&exp);
+    let q = |id: &str| quantity_value(&out, &format!("design.pareto.{id}"));
+    assert_eq!(q("confirmed_points"), 5.0);
+    assert_eq!(q("unconfirmed_points"), 2.0);
+    assert_eq!(q("not_attempted_points"), 1.0);
+    assert!(q("other_coupled_runs") > 0.0);
+    assert!(q("confirmed_max_puff_to_bound") <= 1.0 + 1e-3);
+    // The response-time table's unconfirmed rows: (bound, reason, runs).
+    let rows: Vec<(&str, &str, usize)> = out
+        .report
+        .lines()
+        .filter(|l| l.contains("| unconfirmed: "))
+        .map(|l| {
+            let cells: Vec<&str> = l.split('|').map(str::trim).collect();
+            let runs = cells[cells.len() - 2].parse().expect("a run count");
+            (cells[1], cells[3], runs)
+        })
+        .collect();
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    let (tight, looser) = (rows[0], rows[1]);
+    assert!(
+        looser.1.contains("cannot meet `response_time`") && looser.2 > 0,
+        "{looser:?}"
+    );
+    assert_eq!(
+        tight.1,
+        format!(
+            "unconfirmed: not attempted: the looser bound {} µs could not be met (an \
+             inference: a tighter bound admits a subset of the designs)",
+            looser.0
+        )
+    );
+    assert_eq!(tight.2, 0);
+}

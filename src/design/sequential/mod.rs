@@ -348,8 +348,6 @@ pub fn confirm(
 /// prediction the uncorrected GP's velocity there). The fixed point it reaches is a KKT
 /// point of the simulated problem as from the GP optimum; where the simulated problem
 /// has several, a warm start finds the one near `start`.
-// A little over 80 lines: the iteration loop of the module docs (solve, simulate,
-// fit, accept or shrink, test convergence) kept in one place.
 pub fn confirm_from(
     problem: &DesignProblem,
     gp: &DesignSolution,
@@ -358,9 +356,26 @@ pub fn confirm_from(
     s: &SequentialSettings,
     permittivity: Option<f64>,
 ) -> Result<Confirmation, DesignError> {
-    s.validate()?;
     let counter = Counter::default();
-    let mut centre = first_iterate(problem, gp, start, sim, s, permittivity, &counter)?;
+    confirm_counted(problem, gp, start, sim, s, permittivity, &counter)
+}
+
+/// [`confirm_from`], its coupled runs added to `counter` whatever the outcome (so that a
+/// caller can tell what a design the coupled model cannot meet cost). With a fresh
+/// counter, [`Confirmation::simulations`] is that count.
+// A little over 80 lines: the iteration loop of the module docs (solve, simulate,
+// fit, accept or shrink, test convergence) kept in one place.
+pub fn confirm_counted(
+    problem: &DesignProblem,
+    gp: &DesignSolution,
+    start: Option<&WarmStart>,
+    sim: &SimulationSettings,
+    s: &SequentialSettings,
+    permittivity: Option<f64>,
+    counter: &Counter,
+) -> Result<Confirmation, DesignError> {
+    s.validate()?;
+    let mut centre = first_iterate(problem, gp, start, sim, s, permittivity, counter)?;
     let mut iterations = vec![first_iteration(problem, gp, start, &centre)];
     let mut rho = s.trust_radius;
     let mut previous: Option<(DesignVector, [f64; DESIGN_VARIABLES], f64)> = None;
@@ -369,7 +384,7 @@ pub fn confirm_from(
             .ratios(problem)
             .inflow
             .is_some_and(|r| r.ln() > -6.0 * rho - 2.0 * s.stencil_step);
-        let fitted = fit::fit(problem, &centre, sim, s, near, &counter)?;
+        let fitted = fit::fit(problem, &centre, sim, s, near, counter)?;
         if let Some((x_prev, g_prev, rho_prev)) = previous {
             rho = next_radius(
                 rho_prev,
@@ -386,7 +401,7 @@ pub fn confirm_from(
             sim,
             s,
             permittivity,
-            &counter,
+            counter,
         )?;
         let last = iterations.last_mut().expect("iteration 0");
         last.corrections = Some(fitted.clone());
@@ -402,7 +417,7 @@ pub fn confirm_from(
                 predicted,
                 (0.0, 0.0),
                 s,
-                &counter,
+                counter,
             ));
         };
         let change = relative_change(&centre, &candidate);
@@ -424,7 +439,7 @@ pub fn confirm_from(
                 predicted,
                 change,
                 s,
-                &counter,
+                counter,
             ));
         }
         rho = step.radius;

@@ -4,17 +4,15 @@
 //! coupled model (the sequential GP, continued along each front from the previous
 //! confirmed point), points it cannot meet kept with their reason.
 
-use crate::design::plate_law::PlateLaws;
+use super::front::{Sweep, front};
+use crate::design::DesignSolution;
 use crate::design::problem::{DesignProblem, Requirements};
-use crate::design::sequential::{self, SequentialSettings, WarmStart};
-use crate::design::verify::SimulationSettings;
-use crate::design::{DesignError, DesignSolution, GpError};
 use crate::experiment::spec::DesignSpec;
+use crate::experiment::studies::common::sig;
 use crate::experiment::studies::design::{
     SOLVER_RESOLUTION, design_error, requirements, sequential_settings, simulation_settings, solve,
 };
 use crate::experiment::{Context, StudyError};
-use rayon::prelude::*;
 use serde::Serialize;
 
 /// Every number the Pareto study found.
@@ -50,6 +48,10 @@ pub struct FrontPoint {
     /// Why the sequential GP found none (requirements only the GP meets, or no
     /// convergence), when it failed.
     pub unconfirmed: Option<String>,
+    /// Every coupled run spent on the point, confirmed or not (a failed warm start's, the
+    /// cold fallback's, a discarded cold start of the bisection); 0 for a point not
+    /// attempted (inferred from a looser bound, see `front.rs`), None without confirmation.
+    pub runs: Option<usize>,
 }
 
 /// A front point confirmed by the sequential GP, with what its simulated curve shows
@@ -190,9 +192,21 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ParetoResult, Stu
     };
     let time_reqs = with(&|r, k| r.max_response_time = Some(k * burst_period), &times);
     let zeta_reqs = with(&|r, z| r.min_damping_ratio = Some(z), &zetas);
+    // Ranges increase (checked): the response-time sweep starts at its tightest bound,
+    // the zeta_min sweep at its loosest.
+    let time_bound = |i: usize| format!("{} µs", sig(times[i] * burst_period * 1e6, 3));
+    let zeta_bound = |i: usize| format!("zeta_min = {}", sig(zetas[i], 3));
+    let time_sweep = Sweep {
+        tighter_first: true,
+        bound: &time_bound,
+    };
+    let zeta_sweep = Sweep {
+        tighter_first: false,
+        bound: &zeta_bound,
+    };
     let (time_front, zeta_front) = rayon::join(
-        || front(ctx, &time_reqs, laws, confirmation),
-        || front(ctx, &zeta_reqs, laws, confirmation),
+        || front(ctx, &time_reqs, laws, confirmation, &time_sweep),
+        || front(ctx, &zeta_reqs, laws, confirmation, &zeta_sweep),
     );
     let (time_front, zeta_front) = (time_front?, zeta_front?);
     Ok(ParetoResult {
@@ -205,94 +219,4 @@ pub fn compute(ctx: &Context<'_>, spec: &DesignSpec) -> Result<ParetoResult, Stu
         zetas,
         zeta_front,
     })
-}
-
-/// One front: the GP at every point (in parallel), then, with confirmation, the
-/// sequential GP point after point along the front, each started from the last design
-/// it confirmed (continuation: neighbouring problems share most of their fixed point, so
-/// a warm start needs fewer iterations than the point's own GP optimum, which is the
-/// start when there is no confirmed neighbour yet or the warm start fails).
-fn front(
-    ctx: &Context<'_>,
-    reqs: &[Requirements],
-    laws: PlateLaws,
-    confirmation: Option<(&SimulationSettings, &SequentialSettings)>,
-) -> Result<Vec<FrontPoint>, StudyError> {
-    let solved: Vec<(DesignProblem, Result<DesignSolution, DesignError>)> = reqs
-        .par_iter()
-        .map(|r| {
-            let problem = DesignProblem::with_laws(r.clone(), laws);
-            let solution = problem.solve();
-            (problem, solution)
-        })
-        .collect();
-    let mut warm: Option<WarmStart> = None;
-    let mut points = Vec::with_capacity(reqs.len());
-    for (problem, solution) in solved {
-        ctx.check_cancelled()?;
-        let point = match solution {
-            Ok(s) => {
-                let (confirmed, unconfirmed) = match confirmation {
-                    Some((sim, seq)) => {
-                        let (point, start) = confirm_point(&problem, &s, warm.as_ref(), sim, seq);
-                        warm = start.or(warm);
-                        point
-                    }
-                    None => (None, None),
-                };
-                FrontPoint {
-                    solution: Some(s),
-                    infeasible: None,
-                    confirmed,
-                    unconfirmed,
-                }
-            }
-            Err(e @ DesignError::Program(GpError::Infeasible { .. })) => FrontPoint {
-                solution: None,
-                infeasible: Some(e.to_string()),
-                confirmed: None,
-                unconfirmed: None,
-            },
-            Err(e) => return Err(design_error(ctx.experiment, e)),
-        };
-        ctx.progress.advance(1);
-        points.push(point);
-    }
-    Ok(points)
-}
-
-/// The sequential GP of a front point, from `warm` when given (and from the point's own
-/// GP optimum `gp` when that fails): the confirmed point, or why there is none (a point
-/// the coupled model cannot meet stays on the GP's front with its reason), and the warm
-/// start it offers the next point.
-fn confirm_point(
-    problem: &DesignProblem,
-    gp: &DesignSolution,
-    warm: Option<&WarmStart>,
-    sim: &SimulationSettings,
-    seq: &SequentialSettings,
-) -> ((Option<ConfirmedPoint>, Option<String>), Option<WarmStart>) {
-    let warm_result = warm.map(|w| sequential::confirm_from(problem, gp, Some(w), sim, seq, None));
-    let (result, warm_started) = match warm_result {
-        Some(Ok(c)) => (Ok(c), true),
-        _ => (sequential::confirm(problem, gp, sim, seq, None), false),
-    };
-    match result {
-        Ok(c) => {
-            let ratios = c.ratios(problem);
-            let point = ConfirmedPoint {
-                design: c.design.design,
-                velocity: c.design.run.peak_velocity,
-                inflow_ratio: c.design.run.inflow_ratio(),
-                puff_duration: c.design.puff_duration(),
-                puff_ratio: ratios.puff,
-                damping_ratio: ratios.inflow,
-                iterations: c.iterations.len() - 1,
-                simulations: c.simulations,
-                warm_started,
-            };
-            ((Some(point), None), Some(WarmStart::from_confirmed(&c)))
-        }
-        Err(e) => ((None, Some(e.to_string())), None),
-    }
 }

@@ -14,7 +14,12 @@ struct Summary {
     /// Of them, started from the previous point's confirmed design.
     warm_started: usize,
     unconfirmed: usize,
+    /// Of them, inferred from a looser bound the coupled model cannot meet.
+    not_attempted: usize,
     simulations: usize,
+    /// Coupled runs spent on the unconfirmed points (and on confirmed points' failed
+    /// warm starts and the bisection's discarded cold confirmations).
+    other_runs: usize,
     most_iterations: usize,
     /// Smallest min Ū after the peak / peak over the confirmed points.
     min_inflow_ratio: f64,
@@ -28,7 +33,13 @@ struct Summary {
 
 fn summary(r: &ParetoResult) -> Option<Summary> {
     let unconfirmed = r.points().filter(|p| p.unconfirmed.is_some()).count();
+    let not_attempted = r
+        .points()
+        .filter(|p| p.unconfirmed.is_some() && p.runs == Some(0))
+        .count();
     let confirmed: Vec<_> = r.confirmed().collect();
+    let simulations = confirmed.iter().map(|(_, c)| c.simulations).sum();
+    let all_runs: usize = r.points().filter_map(|p| p.runs).sum();
     if confirmed.is_empty() && unconfirmed == 0 {
         return None;
     }
@@ -45,7 +56,9 @@ fn summary(r: &ParetoResult) -> Option<Summary> {
         confirmed: confirmed.len(),
         warm_started: confirmed.iter().filter(|(_, c)| c.warm_started).count(),
         unconfirmed,
-        simulations: confirmed.iter().map(|(_, c)| c.simulations).sum(),
+        not_attempted,
+        simulations,
+        other_runs: all_runs - simulations,
         most_iterations: confirmed
             .iter()
             .map(|(_, c)| c.iterations)
@@ -70,6 +83,8 @@ pub(super) fn quantities(prefix: &str, r: &ParetoResult) -> Vec<Quantity> {
     vec![
         q("confirmed_points", s.confirmed as f64, "-"),
         q("unconfirmed_points", s.unconfirmed as f64, "-"),
+        q("not_attempted_points", s.not_attempted as f64, "-"),
+        q("other_coupled_runs", s.other_runs as f64, "-"),
         q("confirmed_min_inflow_ratio", s.min_inflow_ratio, "-"),
         q("confirmed_max_puff_to_bound", s.max_puff_ratio, "-"),
         q(
@@ -92,7 +107,11 @@ pub(super) fn report(r: &ParetoResult) -> String {
          feasible point started from the last design it confirmed on that front (continuation; from the point's \
          own GP optimum when there is none yet or that start fails): {} points confirmed ({} of them from the \
          previous point's design; {} coupled runs, at most {} iterations), {} unconfirmed (reasons in the \
-         tables). On every confirmed point's simulated curve the smallest Ū after the peak is at least {} × the \
+         tables; {} of them not attempted, inferred from a looser bound the coupled model cannot meet: a \
+         tighter bound admits a subset of the designs, so the same method would not meet it either; the \
+         response-time front's first confirmed point is found by bisection from cold starts). {} more coupled \
+         runs went into the points not confirmed, failed warm starts and the bisection's cold starts where \
+         the walk then starts warm (every point's runs in the tables). On every confirmed point's simulated curve the smallest Ū after the peak is at least {} × the \
          peak (no inflow: ≥ 0), the puff lasts at most {} × its bound, and zeta_min/zeta_sim is at most {} \
          (both ≤ 1 to the sequential GP's constraint_tolerance: the simulated puff bound and Helmholtz margin \
          hold). The confirmed design's simulated Ū is {} to {} × the GP's estimate at the point's optimum: \
@@ -103,6 +122,8 @@ pub(super) fn report(r: &ParetoResult) -> String {
         s.simulations,
         s.most_iterations,
         s.unconfirmed,
+        s.not_attempted,
+        s.other_runs,
         sig(s.min_inflow_ratio, 3),
         sig(s.max_puff_ratio, 4),
         sig(s.max_damping_ratio, 4),
@@ -142,11 +163,24 @@ fn table(what: &str, xs: &[f64], front: &[FrontPoint], k: f64) -> String {
                 opt(c.puff_ratio),
                 opt(c.damping_ratio),
                 c.iterations,
-                c.simulations
+                runs(c.simulations, p.runs)
             ),
-            (None, Some(why)) => writeln!(md, "| {x} | {u} | unconfirmed: {why} | | | | | | | |"),
+            (None, Some(why)) => writeln!(
+                md,
+                "| {x} | {u} | unconfirmed: {why} | | | | | | | {} |",
+                p.runs.unwrap_or(0)
+            ),
             (None, None) => Ok(()),
         };
     }
     md
+}
+
+/// A confirmed point's runs: the sequential GP's that confirmed it, and the others spent
+/// on the point (a failed warm start, a discarded cold start of the bisection) after a +.
+fn runs(confirming: usize, all: Option<usize>) -> String {
+    match all.map(|a| a.saturating_sub(confirming)) {
+        Some(other) if other > 0 => format!("{confirming} + {other}"),
+        _ => confirming.to_string(),
+    }
 }

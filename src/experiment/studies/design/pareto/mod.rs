@@ -6,6 +6,7 @@ mod compute;
 mod confirmed;
 mod estimate;
 mod figures;
+mod front;
 mod quantities;
 mod report;
 
