@@ -2,7 +2,8 @@
 //! sweeps, of the response-time bound and of ζ_min (infeasible points kept with their
 //! reason); with `[design.confirmation]` every feasible point is confirmed by the
 //! coupled model (the sequential GP, continued along each front from the previous
-//! confirmed point), points it cannot meet kept with their reason.
+//! confirmed point), points it cannot meet kept with their reason, and bounds tighter than
+//! one it cannot meet not attempted (the nesting rule of `front.rs`).
 
 use super::front::{Sweep, front};
 use crate::design::DesignSolution;

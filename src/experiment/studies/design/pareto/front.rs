@@ -26,9 +26,11 @@
 //! moves the lower end up (everything below it is inferred), a confirmation the upper
 //! end down; after a numerical failure the rest of the interval is walked point by
 //! point as before. The walk then continues from that first confirmed point exactly as
-//! without the rule, so every confirmed point is the one the plain walk confirms; the
-//! cold confirmations the bisection found above it are discarded (their runs are counted
-//! at their points) because there the walk starts warm.
+//! without the rule, so where the inference holds (every skipped point would have failed
+//! its cold start, as every point below 1.74 µs did in `design_pareto` when all were
+//! run) every confirmed point is the one the plain walk confirms; the cold confirmations
+//! the bisection found above it are discarded (their runs are counted at their points)
+//! because there the walk starts warm.
 
 use super::compute::{ConfirmedPoint, FrontPoint};
 use crate::design::plate_law::PlateLaws;
@@ -206,8 +208,8 @@ fn first_confirmed(
     attempt: &Attempts<'_>,
 ) -> Result<(usize, BTreeMap<usize, Attempt>, BTreeMap<usize, usize>), StudyError> {
     let mut probed: BTreeMap<usize, Attempt> = BTreeMap::new();
-    // Every position below `lo` is met by no cold start or inferred so; `hi` is the
-    // lowest confirmed position so far.
+    // Below `lo` every position failed its cold start or is inferred to; `hi` is the
+    // lowest position confirmed so far.
     let (mut lo, mut hi) = (0, n);
     let mut walking = false;
     while lo < hi {
