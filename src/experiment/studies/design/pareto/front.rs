@@ -104,12 +104,20 @@ pub(super) fn front(
             Err(e) => return Err(design_error(ctx.experiment, e.clone())),
         }
     }
+    // Progress: a point per sequential GP run (a discarded probe's rerun counts once
+    // more, up to the front's size), the rest at the end.
+    let reported = std::cell::Cell::new(0u64);
     let mut attempts = match confirmation {
         Some((sim, seq)) => {
             let attempt = |pos: usize, warm: Option<&WarmStart>| {
                 ctx.check_cancelled()?;
                 let (i, gp) = feasible[pos];
-                Ok(confirm_point(&solved[i].0, gp, warm, sim, seq))
+                let a = confirm_point(&solved[i].0, gp, warm, sim, seq);
+                if reported.get() < reqs.len() as u64 {
+                    reported.set(reported.get() + 1);
+                    ctx.progress.advance(1);
+                }
+                Ok(a)
             };
             let bound = |pos: usize| (sweep.bound)(feasible[pos].0);
             confirm_front(feasible.len(), sweep.tighter_first, &attempt, &bound)?
@@ -142,7 +150,7 @@ pub(super) fn front(
             },
         })
         .collect();
-    ctx.progress.advance(reqs.len() as u64);
+    ctx.progress.advance(reqs.len() as u64 - reported.get());
     Ok(points)
 }
 
