@@ -258,6 +258,12 @@ impl Actuator {
         self.orifice.as_ref()
     }
 
+    /// The orifice solver, for tests that switch its algorithm.
+    #[cfg(test)]
+    pub(crate) fn orifice_mut(&mut self) -> Option<&mut Orifice> {
+        self.orifice.as_mut()
+    }
+
     /// Deflection profile: (node radii, w) including the clamped edge, m.
     pub fn deflection_profile(&self) -> (Vec<f64>, Vec<f64>) {
         let r = self.plate.plate().grid().nodes.clone();

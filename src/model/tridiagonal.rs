@@ -77,6 +77,9 @@ pub struct PairRows {
     pub coupling: Lanes,
     /// Right-hand sides.
     pub rhs: Lanes,
+    /// Weights of a functional wᵀx of the solution (used only by
+    /// [`Twisted::factor_eliminate_adjoint`]; zero for a padding row).
+    pub weight: Lanes,
 }
 
 /// The middle row: entries towards the row above (top lane of the last pair) and below
@@ -91,6 +94,8 @@ pub struct MiddleRow {
     pub below: f64,
     /// Right-hand side.
     pub rhs: f64,
+    /// Weight of a functional of the solution (see [`PairRows::weight`]).
+    pub weight: f64,
 }
 
 /// The factors of a twisted factorisation.
@@ -98,10 +103,13 @@ pub struct MiddleRow {
 pub struct Twisted {
     layout: PairLayout,
     /// Per pair: reciprocal pivots, entries towards the previous pair over the pivots,
-    /// entries towards the next pair over the pivots.
-    factors: Vec<[Lanes; 3]>,
+    /// entries towards the next pair over the pivots, and the adjoint's y (see
+    /// [`Twisted::factor_eliminate_adjoint`]; zero after [`Twisted::factor_eliminate`]).
+    factors: Vec<[Lanes; 4]>,
     /// The middle row's reciprocal pivot and its entries above and below over it.
     middle: [f64; 3],
+    /// The middle row's adjoint y_k.
+    middle_adjoint: f64,
 }
 
 impl Twisted {
@@ -110,8 +118,9 @@ impl Twisted {
         let layout = PairLayout::new(m);
         Twisted {
             layout,
-            factors: vec![[Lanes::default(); 3]; layout.pairs],
+            factors: vec![[Lanes::default(); 4]; layout.pairs],
             middle: [0.0; 3],
+            middle_adjoint: 0.0,
         }
     }
 
@@ -124,7 +133,7 @@ impl Twisted {
     /// that the caller's row builder is inlined into the elimination loop and reads its
     /// data without index checks) and whose middle row is `middle`, and eliminates the
     /// right-hand side into `x` (length P); returns the middle row's solution. Finish with
-    /// [`Twisted::substitute`].
+    /// [`Twisted::substitute`]. The rows' and the middle row's `weight` are not used.
     #[inline(always)]
     pub fn factor_eliminate(
         &mut self,
@@ -132,16 +141,55 @@ impl Twisted {
         rows: impl Iterator<Item = PairRows>,
         middle: MiddleRow,
     ) -> f64 {
+        self.factor::<false>(x, rows, middle).0
+    }
+
+    /// [`Twisted::factor_eliminate`], and in the same pass the first half of the
+    /// transposed solve Aᵀz = w for the rows' `weight`s w, so that a later functional
+    /// wᵀA⁻¹g of a right-hand side g known only during the back substitution is zᵀg, summed
+    /// as g is formed ([`Twisted::substitute_adjoint`]) instead of a second solve after it.
+    /// Returns the middle row's solution and its z.
+    ///
+    /// The solve is x = U⁻¹E r, E the elimination (ends to middle, x̃ = E r) and U unit
+    /// upper bidiagonal in pair order (x̃_p = x_p + ahead_p·x_{p+1}), so
+    /// wᵀA⁻¹ = (U⁻ᵀw)ᵀE and y = U⁻ᵀw is a sweep from the ends,
+    /// y_p = w_p − ahead_{p−1}·y_{p−1} and y_k = w_k − Σ ahead_{P−1}·y_{P−1}, which
+    /// runs here beside the division chain, and z = Eᵀy is the elimination run backwards
+    /// (the substitution's direction): λ_k = y_k, λ_p = y_p − behind_{p+1}·λ_{p+1} (the
+    /// middle row's entries over its pivot for p = P−1), z = q∘λ.
+    #[inline(always)]
+    pub fn factor_eliminate_adjoint(
+        &mut self,
+        x: &mut [Lanes],
+        rows: impl Iterator<Item = PairRows>,
+        middle: MiddleRow,
+    ) -> (f64, f64) {
+        self.factor::<true>(x, rows, middle)
+    }
+
+    /// The factorisation and elimination, with the adjoint's first sweep when `ADJOINT`.
+    #[inline(always)]
+    fn factor<const ADJOINT: bool>(
+        &mut self,
+        x: &mut [Lanes],
+        rows: impl Iterator<Item = PairRows>,
+        middle: MiddleRow,
+    ) -> (f64, f64) {
         let factors = &mut self.factors[..self.layout.pairs];
         let x = &mut x[..factors.len()];
-        // The serial chain of a pair is one multiply-subtract and one (two-wide) division.
+        // The serial chain of a pair is one multiply-subtract and one (two-wide) division;
+        // the adjoint's chain (one multiply-subtract, a pair behind) runs beside it.
         let (mut q, mut ahead, mut x_prev) = (Lanes::default(), Lanes::default(), Lanes::default());
+        let mut y = Lanes::default();
         for ((f, x), r) in factors.iter_mut().zip(x.iter_mut()).zip(rows) {
+            if ADJOINT {
+                y = r.weight - ahead * y;
+            }
             q = Lanes::splat(1.0) / (r.diag - r.coupling * q);
             let behind = r.toward_end * q;
             ahead = r.toward_middle * q;
             x_prev = r.rhs * q - behind * x_prev;
-            *f = [q, behind, ahead];
+            *f = [q, behind, ahead, y];
             *x = x_prev;
         }
         let [above_ahead, below_ahead] = ahead.to_array();
@@ -149,7 +197,15 @@ impl Twisted {
         let q = 1.0 / (middle.diag - middle.above * above_ahead - middle.below * below_ahead);
         let (above, below) = (middle.above * q, middle.below * q);
         self.middle = [q, above, below];
-        middle.rhs * q - above * x_above - below * x_below
+        self.middle_adjoint = if ADJOINT {
+            middle.weight - (ahead * y).sum()
+        } else {
+            0.0
+        };
+        (
+            middle.rhs * q - above * x_above - below * x_below,
+            q * self.middle_adjoint,
+        )
     }
 
     /// Eliminates another right-hand side, held in `x` and `middle_rhs`, with the factors
@@ -160,7 +216,7 @@ impl Twisted {
         let factors = &self.factors[..self.layout.pairs];
         let x = &mut x[..factors.len()];
         let mut x_prev = Lanes::default();
-        for (&[q, behind, _], x) in factors.iter().zip(x.iter_mut()) {
+        for (&[q, behind, _, _], x) in factors.iter().zip(x.iter_mut()) {
             x_prev = *x * q - behind * x_prev;
             *x = x_prev;
         }
@@ -178,10 +234,35 @@ impl Twisted {
         let factors = &self.factors[..self.layout.pairs];
         let x = &mut x[..factors.len()];
         let mut x_next = Lanes::splat(x_middle);
-        for (p, (&[_, _, ahead], x)) in factors.iter().zip(x.iter_mut()).enumerate().rev() {
+        for (p, (&[_, _, ahead, _], x)) in factors.iter().zip(x.iter_mut()).enumerate().rev() {
             x_next = *x - ahead * x_next;
             *x = x_next;
             visit(p, x_next);
+        }
+    }
+
+    /// [`Twisted::substitute`] after [`Twisted::factor_eliminate_adjoint`], with the
+    /// adjoint's second sweep beside it (an independent chain): calls `visit(p, x_p, z_p)`,
+    /// z = A⁻ᵀw for the factorisation's weights w.
+    #[inline(always)]
+    pub fn substitute_adjoint(
+        &self,
+        x: &mut [Lanes],
+        x_middle: f64,
+        mut visit: impl FnMut(usize, Lanes, Lanes),
+    ) {
+        let factors = &self.factors[..self.layout.pairs];
+        let x = &mut x[..factors.len()];
+        let [_, above, below] = self.middle;
+        let mut x_next = Lanes::splat(x_middle);
+        let (mut lambda, mut behind_next) =
+            (Lanes::splat(self.middle_adjoint), Lanes::new(above, below));
+        for (p, (&[q, behind, ahead, y], x)) in factors.iter().zip(x.iter_mut()).enumerate().rev() {
+            x_next = *x - ahead * x_next;
+            *x = x_next;
+            lambda = y - behind_next * lambda;
+            behind_next = behind;
+            visit(p, x_next, q * lambda);
         }
     }
 }
@@ -281,6 +362,7 @@ mod tests {
             toward_middle: Lanes::new(tm0, tm1),
             coupling,
             rhs: Lanes::new(b0, b1),
+            weight: Lanes::default(),
         }
     }
 
@@ -293,6 +375,7 @@ mod tests {
             diag,
             below,
             rhs,
+            weight: 0.0,
         };
         let mut x = vec![Lanes::default(); layout.pairs];
         let x_mid = if factor {
@@ -345,6 +428,72 @@ mod tests {
                     x2[j]
                 );
             }
+        }
+    }
+
+    /// The transposed system's rows: row j of Aᵀ has A's upper entry of row j−1 below the
+    /// diagonal and A's lower entry of row j+1 above it.
+    fn transposed(rows: &[Row], rhs: &[f64]) -> Vec<Row> {
+        let m = rows.len();
+        (0..m)
+            .map(|j| {
+                let lower = if j > 0 { rows[j - 1].2 } else { 0.0 };
+                let upper = if j + 1 < m { rows[j + 1].0 } else { 0.0 };
+                (lower, rows[j].1, upper, rhs[j])
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_adjoint_is_the_transposed_solve_and_gives_the_functional() {
+        for m in 1..=12 {
+            let a = rows(m, |f| (0.9 * f).cos() + 0.3);
+            let g = rows(m, |f| (0.4 * f).sin() - 0.5);
+            let w: Vec<f64> = (0..m).map(|j| 0.2 + 0.1 * (1.3 * j as f64).cos()).collect();
+            let layout = PairLayout::new(m);
+            let k = layout.middle;
+            let mut t = Twisted::new(m);
+            let mut x = vec![Lanes::default(); layout.pairs];
+            let pairs = (0..layout.pairs).map(|p| {
+                let (top, bottom) = layout.rows_of(p);
+                PairRows {
+                    weight: Lanes::new(top.map_or(0.0, |j| w[j]), w[bottom]),
+                    ..pair_rows(&layout, &a, p)
+                }
+            });
+            let middle = MiddleRow {
+                above: a[k].0,
+                diag: a[k].1,
+                below: a[k].2,
+                rhs: a[k].3,
+                weight: w[k],
+            };
+            let (x_mid, z_mid) = t.factor_eliminate_adjoint(&mut x, pairs, middle);
+            let mut z = vec![f64::NAN; m];
+            z[k] = z_mid;
+            t.substitute_adjoint(&mut x, x_mid, |p, _, zp| {
+                let (top, bottom) = layout.rows_of(p);
+                if let Some(j) = top {
+                    z[j] = zp.top();
+                }
+                z[bottom] = zp.bottom();
+            });
+            let exact = dense_solve(&transposed(&a, &w));
+            for j in 0..m {
+                assert!(
+                    (z[j] - exact[j]).abs() < 1e-14,
+                    "m = {m}, row {j}: {} vs {}",
+                    z[j],
+                    exact[j]
+                );
+            }
+            // zᵀg against wᵀA⁻¹g for a second right-hand side.
+            let direct: f64 = dense_solve(&g).iter().zip(&w).map(|(x, w)| x * w).sum();
+            let adjoint: f64 = z.iter().zip(&g).map(|(z, row)| z * row.3).sum();
+            assert!(
+                (direct - adjoint).abs() < 1e-14,
+                "m = {m}: {direct} vs {adjoint}"
+            );
         }
     }
 

@@ -32,7 +32,9 @@
 //! derivative of its mean velocity with respect to that pressure: the matrix is factored
 //! once, and the derivative of the solution, A⁻¹(f′ − A′Δu), is one more solve with the
 //! same factors (the matrix depends on the pressure only through ν, a and b, so A′Δu is a
-//! pointwise expression in Δu). The caller then solves the scalar pressure equation and
+//! pointwise expression in Δu). The mean's derivative comes first, from the adjoint
+//! z = A⁻ᵀw of the quadrature weights, whose sweeps ride along with the factorisation and
+//! the back substitution; the derivative of the profile is finished in the commit. The caller then solves the scalar pressure equation and
 //! commits the profile at the pressure it found ([`Orifice::commit_linearised`]), exact to
 //! second order in the distance from the trial pressure. [`Orifice::trial_step`] and
 //! [`Orifice::commit`] are the plain step at a given inlet state.
@@ -48,6 +50,8 @@ use crate::model::air::Air;
 use crate::model::lanes::Lanes;
 use crate::model::tridiagonal::Twisted;
 
+#[cfg(test)]
+mod reference;
 pub mod slip;
 mod step;
 
@@ -137,12 +141,16 @@ pub struct Orifice {
     /// middle row.
     delta: Vec<Lanes>,
     delta_middle: f64,
-    /// Derivative of Δu with respect to the end-of-step inlet pressure, m/s/Pa; valid
-    /// after [`Orifice::linearise`].
+    /// Derivative of Δu with respect to the end-of-step inlet pressure, m/s/Pa, after
+    /// [`Orifice::linearise`] eliminated but not yet back-substituted (the commit does
+    /// that), and its middle row's value (final).
     slope: Vec<Lanes>,
     slope_middle: f64,
     mean_committed: f64,
     pending: Pending,
+    /// Linearise with the oracle's algorithm (`reference`), for the tests.
+    #[cfg(test)]
+    reference: bool,
 }
 
 /// The step waiting for a commit.
@@ -153,7 +161,8 @@ enum Pending {
     Trial {
         mean: f64,
     },
-    /// A linearised step: `delta` and `slope` hold its increment and derivative.
+    /// A linearised step: `delta` holds its increment and `slope` its derivative
+    /// (eliminated).
     Linearised {
         mean: f64,
         mean_slope: f64,
@@ -230,6 +239,8 @@ impl Orifice {
             system,
             mean_committed: 0.0,
             pending: Pending::None,
+            #[cfg(test)]
+            reference: false,
         })
     }
 

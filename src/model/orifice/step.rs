@@ -29,8 +29,8 @@ pub(super) struct PairStencil {
     diag: Lanes,
     toward_middle: Lanes,
     coupling: Lanes,
-    weight: Lanes,
-    active: Lanes,
+    pub(super) weight: Lanes,
+    pub(super) active: Lanes,
 }
 
 impl PairStencil {
@@ -116,13 +116,14 @@ impl Iterator for StepRows<'_> {
             toward_middle: -s.toward_middle,
             coupling: s.coupling,
             rhs: s.active * rhs,
+            weight: s.weight,
         })
     }
 }
 
 /// Scalars of one step's Δ-form system, from the step's inlet state.
 #[derive(Debug, Clone, Copy)]
-struct StepCoefficients {
+pub(super) struct StepCoefficients {
     /// 1/ρ̄1, m³/kg (ρ̄1 the step mean of the inlet density).
     inv_rho1: f64,
     /// 1/ν = ρ̄1/μ, s/m², the scale of the rows.
@@ -140,11 +141,20 @@ struct StepCoefficients {
 /// Scalars of the derivative's right-hand side, divided by ν like the rows:
 /// `Δt(s′ − κs) + u·Δt(b′ − κb) − Δt(a′ − κa)·u(u + Δu) − (α′ − κα)Δu`.
 #[derive(Debug, Clone, Copy)]
-struct SlopeTerms {
+pub(super) struct SlopeTerms {
     source_dt: f64,
     b_dt: f64,
     a_dt: f64,
     alpha: f64,
+}
+
+impl SlopeTerms {
+    /// The derivative's right-hand side at rows with values `u` and increments `delta`.
+    #[inline(always)]
+    pub(super) fn rhs(&self, u: Lanes, delta: Lanes) -> Lanes {
+        Lanes::splat(self.source_dt) + u * (Lanes::splat(self.b_dt) - self.a_dt * (u + delta))
+            - self.alpha * delta
+    }
 }
 
 impl Orifice {
@@ -153,7 +163,7 @@ impl Orifice {
     /// the mass flow. Calling it again replaces the previous trial; it does not allocate.
     pub fn trial_step(&mut self, input: &OrificeStepInput) -> OrificeStepOutput {
         let c = self.coefficients(input);
-        let x_mid = self.factor_eliminate(&c);
+        let (x_mid, _) = self.factor_eliminate::<false>(&c);
         // Cut to the factors' length, so that the visits' indices need no checks.
         let pairs = self.system.layout().pairs;
         let (stencil, u) = (&self.stencil[..pairs], &self.u[..=pairs]);
@@ -170,46 +180,55 @@ impl Orifice {
     /// The step at the trial inlet state `input`, and the derivative of its mean inlet
     /// velocity with respect to the end-of-step inlet pressure when the end-of-step inlet
     /// density moves with it as dρ1/dp1 = `density_slope` (1/kT for an isothermal cavity).
-    /// One factorisation, two solves. Commit with [`Orifice::commit_linearised`].
+    /// One factorisation and one back substitution give both; the derivative of the
+    /// profile, which only the commit needs, is eliminated here and back-substituted by
+    /// [`Orifice::commit_linearised`].
     ///
     /// The derivative of the solution is A⁻¹(f′ − A′Δu). The matrix is
     /// A = αI + νL + aΔt·diag(u^n) (α = 1 − bΔt/2, L the stencil), so with κ = ν′/ν,
     /// A′ = κA + (α′ − κα)I + (a′ − κa)Δt·diag(u^n), and since AΔu = f,
     /// f′ − A′Δu = (f′ − κf) − (α′ − κα)Δu − (a′ − κa)Δt·u∘Δu, where the stencil terms of
     /// f′ − κf cancel: it is Δt[(s′ − κs) + (b′ − κb)u − (a′ − κa)u²], pointwise. It is
-    /// formed during the first back substitution, as each Δu_j is found.
+    /// formed during the back substitution, as each Δu_j is found. The mean's derivative
+    /// wᵀA⁻¹(f′ − A′Δu) (w the quadrature weights) is zᵀ(f′ − A′Δu) with z = A⁻ᵀw, which
+    /// does not depend on Δu: its two sweeps run beside the factorisation and the back
+    /// substitution ([`Twisted::factor_eliminate_adjoint`]), so the pressure balance waits
+    /// for no second solve. (It differs from wᵀ of the solved derivative at round-off;
+    /// `reference::linearise` keeps that algorithm as the tests' oracle.)
+    ///
+    /// [`Twisted::factor_eliminate_adjoint`]: crate::model::tridiagonal::Twisted::factor_eliminate_adjoint
     pub fn linearise(
         &mut self,
         input: &OrificeStepInput,
         density_slope: f64,
     ) -> OrificeLinearisation {
+        #[cfg(test)]
+        if self.reference {
+            return self.linearise_reference(input, density_slope);
+        }
         let c = self.coefficients(input);
-        let x_mid = self.factor_eliminate(&c);
+        let (x_mid, z_mid) = self.factor_eliminate::<true>(&c);
         let d = self.slope_terms(&c, density_slope);
         // All cut to the factors' length, so that the visits' indices need no checks.
         let pairs = self.system.layout().pairs;
         let (stencil, u) = (&self.stencil[..pairs], &self.u[..=pairs]);
         let slope = &mut self.slope[..pairs];
-        let rhs = |u: Lanes, delta: Lanes| {
-            Lanes::splat(d.source_dt) + u * (Lanes::splat(d.b_dt) - d.a_dt * (u + delta))
-                - d.alpha * delta
-        };
         let mut mean = Lanes::default();
-        self.system.substitute(&mut self.delta, x_mid, |p, delta| {
-            let (s, u) = (&stencil[p], u[p]);
-            mean = mean + s.weight * (u + delta);
-            slope[p] = s.active * rhs(u, delta);
-        });
-        self.delta_middle = x_mid;
-        let slope_mid_rhs = rhs(u[pairs], Lanes::splat(x_mid)).top();
-        let s_mid = self.system.eliminate(slope, slope_mid_rhs);
         let mut mean_slope = Lanes::default();
-        self.system.substitute(slope, s_mid, |p, s| {
-            mean_slope = mean_slope + stencil[p].weight * s;
-        });
-        self.slope_middle = s_mid;
+        self.system
+            .substitute_adjoint(&mut self.delta, x_mid, |p, delta, z| {
+                let (s, u) = (&stencil[p], u[p]);
+                mean = mean + s.weight * (u + delta);
+                let g = s.active * d.rhs(u, delta);
+                slope[p] = g;
+                mean_slope = mean_slope + z * g;
+            });
+        self.delta_middle = x_mid;
+        let slope_mid_rhs = d.rhs(u[pairs], Lanes::splat(x_mid)).top();
+        // Independent of the balance that waits for `mean_slope`, so the two overlap.
+        self.slope_middle = self.system.eliminate(slope, slope_mid_rhs);
         let mean = mean.sum() + self.middle_mean(x_mid);
-        let mean_slope = mean_slope.sum() + self.middle_stencil[3] * s_mid;
+        let mean_slope = mean_slope.sum() + z_mid * slope_mid_rhs;
         self.pending = Pending::Linearised { mean, mean_slope };
         OrificeLinearisation {
             step: self.output(input, &c, mean),
@@ -240,13 +259,21 @@ impl Orifice {
         let (pairs, k, m) = (layout.pairs, layout.middle, layout.rows);
         let (u, u_middle) = self.u.split_at_mut(pairs);
         let (head, tail) = self.profile.split_at_mut(k + 2);
-        let (tops, bottoms) = (&mut head[1 + k - pairs..], &mut tail[..pairs]);
-        let natural = tops.iter_mut().zip(bottoms.iter_mut().rev());
-        let increments = self.delta.iter().zip(&self.slope);
-        for ((u, (&d, &s)), (top, bottom)) in u.iter_mut().zip(increments).zip(natural) {
-            // A padding row's Δu and slope are zero, so its value stays zero.
-            *u = *u + (d + change * s);
-            (*top, *bottom) = (u.top(), u.bottom());
+        let (tops, bottoms) = (&mut head[1 + k - pairs..=k], &mut tail[..pairs]);
+        // All cut to `pairs`, so that the indices below need no checks.
+        let (u, delta) = (&mut u[..pairs], &self.delta[..pairs]);
+        // A padding row's Δu and slope are zero, so its value stays zero.
+        let mut write = |p: usize, slope: Lanes| {
+            let u = &mut u[p];
+            *u = *u + (delta[p] + change * slope);
+            (tops[p], bottoms[pairs - 1 - p]) = (u.top(), u.bottom());
+        };
+        if matches!(self.pending, Pending::Linearised { .. }) {
+            // The slope's back substitution, fused with the update.
+            self.system
+                .substitute(&mut self.slope, self.slope_middle, write);
+        } else {
+            (0..pairs).for_each(|p| write(p, Lanes::default()));
         }
         let u_middle = &mut u_middle[0];
         *u_middle = *u_middle + Lanes::splat(self.delta_middle + change * self.slope_middle);
@@ -266,13 +293,13 @@ impl Orifice {
     }
 
     /// The middle row's share of the mean of u^n + Δu.
-    fn middle_mean(&self, delta: f64) -> f64 {
+    pub(super) fn middle_mean(&self, delta: f64) -> f64 {
         self.middle_stencil[3] * (self.u[self.stencil.len()].top() + delta)
     }
 
     /// The step's scalars from its inlet state.
     #[inline(always)]
-    fn coefficients(&self, input: &OrificeStepInput) -> StepCoefficients {
+    pub(super) fn coefficients(&self, input: &OrificeStepInput) -> StepCoefficients {
         let rho1 = 0.5 * (input.inlet_density_old + input.inlet_density_new);
         let inv_rho1 = 1.0 / rho1;
         let p1 = 0.5 * (input.inlet_pressure_old + input.inlet_pressure_new);
@@ -304,8 +331,13 @@ impl Orifice {
     /// right-hand side Δt·F(u^n)/ν = 2(Lu)_j + Δt(s + b u_j − a u_j²)/ν. The axis row's
     /// lower entry and the last row's upper entry are zero: the axis ghost and the fixed
     /// wall value drop out (a slip wall is already in the last row's stencil).
+    /// With `ADJOINT` also the first sweep of z = A⁻ᵀw (w the quadrature weights), and the
+    /// second value returned is the middle row's z; else it is zero.
     #[inline(always)]
-    fn factor_eliminate(&mut self, c: &StepCoefficients) -> f64 {
+    pub(super) fn factor_eliminate<const ADJOINT: bool>(
+        &mut self,
+        c: &StepCoefficients,
+    ) -> (f64, f64) {
         let dt = self.dt;
         let (stencil, u) = (&self.stencil[..], &self.u[..]);
         let scaled = |x: f64| Lanes::splat(x * c.inv_nu);
@@ -335,15 +367,24 @@ impl Orifice {
             diag: diag.top(),
             below: -lu,
             rhs: rhs.top(),
+            weight: self.middle_stencil[3],
         };
-        self.system.factor_eliminate(&mut self.delta, rows, middle)
+        if ADJOINT {
+            self.system
+                .factor_eliminate_adjoint(&mut self.delta, rows, middle)
+        } else {
+            (
+                self.system.factor_eliminate(&mut self.delta, rows, middle),
+                0.0,
+            )
+        }
     }
 
     /// The scalars of the right-hand side f′ − A′Δu (see [`Orifice::linearise`]) along
     /// dp1_new = 1, dρ1_new = `density_slope`: ρ̄1′ = density_slope/2 and p̄1′ = 1/2, so
     /// κ = −ρ̄1′/ρ̄1 and s′ − κs = p̄1′/(l ρ̄1); all divided by ν like the rows.
     #[inline(always)]
-    fn slope_terms(&self, c: &StepCoefficients, density_slope: f64) -> SlopeTerms {
+    pub(super) fn slope_terms(&self, c: &StepCoefficients, density_slope: f64) -> SlopeTerms {
         let dt = self.dt;
         let kappa = -0.5 * density_slope * c.inv_rho1;
         let source = 0.5 * self.inv_length * c.inv_rho1;
@@ -369,7 +410,7 @@ impl Orifice {
 
     /// Mean velocities and mass flow of a step with new mean inlet velocity `mean`.
     #[inline(always)]
-    fn output(
+    pub(super) fn output(
         &self,
         input: &OrificeStepInput,
         c: &StepCoefficients,
