@@ -16,7 +16,11 @@
 //! rows as it eliminates it (the matrix is never stored), [`Twisted::eliminate`] reuses the
 //! factors for another right-hand side (no division), and [`Twisted::substitute`]
 //! back-substitutes and hands every pair of unknowns to the caller as it is found, so
-//! that whatever the caller computes from the solution happens in the same pass.
+//! that whatever the caller computes from the solution happens in the same pass. The
+//! orifice needs one functional wᵀA⁻¹g of its second right-hand side g before anything
+//! else: [`Twisted::factor_eliminate_adjoint`] and [`Twisted::substitute_adjoint`] carry
+//! the transposed solve z = A⁻ᵀw as a second, independent chain beside the first two
+//! phases, so that wᵀA⁻¹g = zᵀg is summed while g is formed.
 //!
 //! Like the Thomas algorithm this does not pivot; it is stable for the diagonally dominant
 //! matrices of implicit diffusion. A zero pivot gives non-finite values, never a panic.
