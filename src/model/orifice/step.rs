@@ -17,17 +17,17 @@ use crate::model::lanes::Lanes;
 use crate::model::tridiagonal::{MiddleRow, PairLayout, PairRows};
 
 /// The constant part of a pair of rows (one per lane, see [`PairLayout`]): the Laplacian
-/// stencil times Δt/2 towards the end of the matrix, on the diagonal and towards the
-/// middle, s·m⁻²; the product of this pair's end entry with the previous pair's middle
+/// stencil times Δt/2 towards the end of the matrix (negated: the matrix's entry), on the
+/// diagonal, and towards the middle (negated), s·m⁻²; the product of this pair's end entry with the previous pair's middle
 /// entry (the elimination's off-diagonal product, constant for the ν-scaled system); the
 /// quadrature weights of the cross-section mean; 1 for a row, 0 for the padding row, whose
 /// stencil and weight are zero and whose right-hand sides are multiplied by this, so that
 /// it stays the decoupled zero row it is.
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct PairStencil {
-    toward_end: Lanes,
+    neg_toward_end: Lanes,
     diag: Lanes,
-    toward_middle: Lanes,
+    neg_toward_middle: Lanes,
     coupling: Lanes,
     pub(super) weight: Lanes,
     pub(super) active: Lanes,
@@ -44,9 +44,9 @@ impl PairStencil {
                 let [tl, td, tu, tw] = top.map_or([0.0; 4], |j| rows[j]);
                 let [bl, bd, bu, bw] = rows[bottom];
                 PairStencil {
-                    toward_end: Lanes::new(tl, bu),
+                    neg_toward_end: Lanes::new(-tl, -bu),
                     diag: Lanes::new(td, bd),
-                    toward_middle: Lanes::new(tu, bl),
+                    neg_toward_middle: Lanes::new(-tu, -bl),
                     coupling: Lanes::default(),
                     weight: Lanes::new(tw, bw),
                     active: Lanes::new(if top.is_some() { 1.0 } else { 0.0 }, 1.0),
@@ -54,7 +54,7 @@ impl PairStencil {
             })
             .collect();
         for p in 1..pairs.len() {
-            pairs[p].coupling = pairs[p].toward_end * pairs[p - 1].toward_middle;
+            pairs[p].coupling = pairs[p].neg_toward_end * pairs[p - 1].neg_toward_middle;
         }
         pairs
     }
@@ -79,15 +79,18 @@ struct StepRows<'a> {
 }
 
 impl StepRows<'_> {
-    /// Diagonal and right-hand side of rows with stencil `[end, diag, middle]` and values
-    /// `[u_end, u, u_middle]`.
+    /// Diagonal and right-hand side of rows with stencil `[−end, diag, −middle]` and
+    /// values `[u_end, u, u_middle]`. The off-diagonal entries come negated, as the matrix
+    /// has them (no negation per step), and the Laplacian subtracts their products: the
+    /// same sum as end·u_end + diag·u + middle·u_middle bit for bit, since x − (−y)·z is
+    /// x + y·z exactly.
     #[inline(always)]
     fn row(
         &self,
-        [end, diag, middle]: [Lanes; 3],
+        [neg_end, diag, neg_middle]: [Lanes; 3],
         [u_end, u, u_mid]: [Lanes; 3],
     ) -> (Lanes, Lanes) {
-        let lap = end * u_end + diag * u + middle * u_mid;
+        let lap = diag * u - neg_end * u_end - neg_middle * u_mid;
         let a_u = self.a_dt * u;
         (
             self.diag0 + a_u - diag,
@@ -106,14 +109,14 @@ impl Iterator for StepRows<'_> {
         let s = self.stencil.next()?;
         let &u_mid = self.next_u.next()?;
         let (diag, rhs) = self.row(
-            [s.toward_end, s.diag, s.toward_middle],
+            [s.neg_toward_end, s.diag, s.neg_toward_middle],
             [self.u_end, self.u_self, u_mid],
         );
         (self.u_end, self.u_self) = (self.u_self, u_mid);
         Some(PairRows {
-            toward_end: -s.toward_end,
+            toward_end: s.neg_toward_end,
             diag,
-            toward_middle: -s.toward_middle,
+            toward_middle: s.neg_toward_middle,
             coupling: s.coupling,
             rhs: s.active * rhs,
             weight: s.weight,
@@ -355,7 +358,7 @@ impl Orifice {
         let [ll, ld, lu, _] = self.middle_stencil;
         let (around, uk) = (u[stencil.len() - 1], u[stencil.len()].top());
         let (diag, rhs) = rows.row(
-            [Lanes::splat(ll), Lanes::splat(ld), Lanes::splat(lu)],
+            [Lanes::splat(-ll), Lanes::splat(ld), Lanes::splat(-lu)],
             [
                 Lanes::splat(around.top()),
                 Lanes::splat(uk),
