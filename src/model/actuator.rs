@@ -7,8 +7,9 @@
 //! 2. the end-of-step cavity pressure P solves P = P_eos(M(P)/V(P)) with
 //!    M(P) = M^n − Δt(ṁ^n + ṁ(P))/2: the plate's swept volume is affine in P (O(1) per
 //!    evaluation), and the orifice step is linearised in P about a predicted pressure
-//!    (quadratic extrapolation), with one factorisation and two solves
-//!    ([`Orifice::linearise`]). The scalar balance is then solved in closed form
+//!    (quadratic extrapolation), with one factorisation and one back substitution, which
+//!    give the step and dŪ/dP (the latter from an adjoint carried along; the profile's
+//!    derivative is finished in the commit, off the balance's path: [`Orifice::linearise`]). The scalar balance is then solved in closed form
 //!    ([`PressureBalance`]); only when its estimated linearisation error exceeds 1e-15 P_a
 //!    does the step relinearise about the new pressure (the corrector: a voltage step, the
 //!    first steps from rest). One orifice solve per step in steady operation, where the
@@ -409,7 +410,7 @@ impl Actuator {
     }
 
     /// The end-of-step cavity state of a coupled step: the orifice step linearised about
-    /// a predicted pressure (one factorisation, two solves), the scalar balance of
+    /// a predicted pressure (one factorisation and back substitution), the scalar balance of
     /// [`PressureBalance`] solved in closed form, and a relinearisation about the new
     /// pressure only while the estimated linearisation error is above tolerance. Returns
     /// the state, the step-mean net pressure on the plate, the mass flow and the mean inlet
