@@ -39,7 +39,27 @@ impl Air {
     }
 
     /// Checks every property is finite and positive.
+    ///
+    /// Every closed form of [`crate::theory`] checks its gas, and the design studies'
+    /// brute-force search calls them millions of times (this was 1.6 % of a `reproduce`
+    /// run): the common case, all four valid, is an inlined test; only a bad value takes
+    /// the path that names it.
+    #[inline]
     pub fn validate(&self) -> Result<()> {
+        let valid = |x: f64| x.is_finite() && x > 0.0;
+        if valid(self.ambient_pressure)
+            && valid(self.ambient_density)
+            && valid(self.kinematic_viscosity)
+            && valid(self.mean_free_path)
+        {
+            return Ok(());
+        }
+        self.name_the_invalid()
+    }
+
+    /// The error of [`Self::validate`], naming the first invalid property.
+    #[cold]
+    fn name_the_invalid(&self) -> Result<()> {
         require_positive("ambient_pressure", self.ambient_pressure)?;
         require_positive("ambient_density", self.ambient_density)?;
         require_positive("kinematic_viscosity", self.kinematic_viscosity)?;
@@ -51,5 +71,32 @@ impl Air {
 impl Default for Air {
     fn default() -> Self {
         Air::PAPER
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::ModelError;
+
+    #[test]
+    fn validation_names_the_first_invalid_property() {
+        assert!(Air::PAPER.validate().is_ok());
+        let fields: [(&str, fn(&mut Air) -> &mut f64); 4] = [
+            ("ambient_pressure", |a| &mut a.ambient_pressure),
+            ("ambient_density", |a| &mut a.ambient_density),
+            ("kinematic_viscosity", |a| &mut a.kinematic_viscosity),
+            ("mean_free_path", |a| &mut a.mean_free_path),
+        ];
+        for (field, value_of) in fields {
+            for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+                let mut air = Air::PAPER;
+                *value_of(&mut air) = bad;
+                match air.validate() {
+                    Err(ModelError::InvalidParameter { name, .. }) => assert_eq!(name, field),
+                    other => panic!("{field} = {bad}: {other:?}"),
+                }
+            }
+        }
     }
 }
