@@ -82,7 +82,8 @@ mod tests {
     #[test]
     fn validation_names_the_first_invalid_property() {
         assert!(Air::PAPER.validate().is_ok());
-        let fields: [(&str, fn(&mut Air) -> &mut f64); 4] = [
+        type Field = fn(&mut Air) -> &mut f64;
+        let fields: [(&str, Field); 4] = [
             ("ambient_pressure", |a| &mut a.ambient_pressure),
             ("ambient_density", |a| &mut a.ambient_density),
             ("kinematic_viscosity", |a| &mut a.kinematic_viscosity),
