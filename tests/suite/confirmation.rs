@@ -20,7 +20,7 @@ use microjet::experiment::studies::design::actuator::{ActuatorResult, compute_re
 use microjet::experiment::{self, Experiment};
 use microjet::library::materials::piezoceramic;
 
-use crate::support::{experiment_path, load_experiment, quantity_value, run_study};
+use crate::support::{experiment_path, load_experiment, quantity_value, run_study, short_pareto};
 
 /// The flight file with `from` replaced by `to`.
 fn flight_variant(from: &str, to: &str) -> Result<Experiment, experiment::ExperimentError> {
@@ -395,22 +395,7 @@ fn a_warm_start_reaches_the_same_fixed_point_with_fewer_runs() {
 /// (0 runs) with that looser bound named; every point's runs are in the table.
 #[test]
 fn a_bound_tighter_than_one_the_coupled_model_cannot_meet_is_not_attempted() {
-    use microjet::experiment::spec::RangeSpec;
-    let mut exp = load_experiment("design_pareto.toml");
-    if let Some(p) = exp.file.design.as_mut().and_then(|d| d.pareto.as_mut()) {
-        p.response_time_burst_periods = RangeSpec {
-            from: 0.05,
-            to: 0.1,
-            points: 5,
-            log: true,
-        };
-        p.min_damping_ratio = RangeSpec {
-            from: 0.5,
-            to: 1.0,
-            points: 2,
-            log: false,
-        };
-    }
+    let exp = short_pareto((0.05, 0.1, 5), (0.5, 1.0, 2));
     let out = run_study(&exp);
     let q = |id: &str| quantity_value(&out, &format!("design.pareto.{id}"));
     assert_eq!(q("confirmed_points"), 5.0);

@@ -18,10 +18,9 @@ use microjet::design::plate_law::{PlateLaws, plate_response};
 use microjet::design::problem::{ConstraintKind, DESIGN_VARIABLES, DesignVector, RD, S, TD, U};
 use microjet::design::verify::{SimulationSettings, simulate};
 use microjet::design::{DesignError, DesignProblem, GpError, PuffTimeModel, Requirements};
-use microjet::experiment::spec::RangeSpec;
 use microjet::experiment::{self, NoProgress, studies};
 
-use crate::support::{experiment_path, load_experiment, quantity_value};
+use crate::support::{experiment_path, load_experiment, quantity_value, short_pareto};
 
 fn flight_requirements() -> Requirements {
     studies::design::requirements(&load_experiment("design_flight.toml")).expect("requirements")
@@ -462,21 +461,7 @@ fn pareto_fronts_are_monotone() {
 /// bound (the flight problem itself) the confirmed design is design_flight's.
 #[test]
 fn pareto_points_are_confirmed_in_simulation() {
-    let mut exp = load_experiment("design_pareto.toml");
-    if let Some(p) = exp.file.design.as_mut().and_then(|d| d.pareto.as_mut()) {
-        p.response_time_burst_periods = RangeSpec {
-            from: 0.25,
-            to: 1.0,
-            points: 2,
-            log: true,
-        };
-        p.min_damping_ratio = RangeSpec {
-            from: 0.5,
-            to: 1.0,
-            points: 2,
-            log: false,
-        };
-    }
+    let exp = short_pareto((0.25, 1.0, 2), (0.5, 1.0, 2));
     let out = experiment::run(&exp, &NoProgress).expect("study");
     let q = |id: &str| quantity_value(&out, &format!("design.pareto.{id}"));
     assert_eq!(q("confirmed_points"), 4.0);

@@ -23,6 +23,31 @@ pub fn load_experiment(name: &str) -> Experiment {
     experiment::load(&experiment_path(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
+/// `design_pareto.toml` with its two sweeps cut to `(from, to, points)`: the response time
+/// in burst periods (log-spaced) and ζ_min (linear), for tests that run a short front.
+pub fn short_pareto(
+    response_time: (f64, f64, usize),
+    min_damping_ratio: (f64, f64, usize),
+) -> Experiment {
+    use microjet::experiment::spec::RangeSpec;
+    let mut exp = load_experiment("design_pareto.toml");
+    let p = exp
+        .file
+        .design
+        .as_mut()
+        .and_then(|d| d.pareto.as_mut())
+        .expect("design_pareto.toml has a [design.pareto] table");
+    let range = |(from, to, points): (f64, f64, usize), log| RangeSpec {
+        from,
+        to,
+        points,
+        log,
+    };
+    p.response_time_burst_periods = range(response_time, true);
+    p.min_damping_ratio = range(min_damping_ratio, false);
+    exp
+}
+
 /// A study run without progress reporting; an error fails the test, naming the study.
 pub fn run_study(exp: &Experiment) -> StudyOutput {
     experiment::run(exp, &NoProgress).unwrap_or_else(|e| panic!("{}: {e}", exp.file.id))
