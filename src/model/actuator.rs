@@ -9,7 +9,8 @@
 //!    evaluation), and the orifice step is linearised in P about a predicted pressure
 //!    (quadratic extrapolation), with one factorisation and one back substitution, which
 //!    give the step and dŪ/dP (the latter from an adjoint carried along; the profile's
-//!    derivative is finished in the commit, off the balance's path: [`Orifice::linearise`]). The scalar balance is then solved in closed form
+//!    derivative is finished in the commit, off the balance's path:
+//!    [`Orifice::linearise`]). The scalar balance is then solved in closed form
 //!    ([`PressureBalance`]); only when its estimated linearisation error exceeds 1e-15 P_a
 //!    does the step relinearise about the new pressure (the corrector: a voltage step, the
 //!    first steps from rest). One orifice solve per step in steady operation, where the

@@ -18,7 +18,7 @@
 mod draw;
 mod legend;
 pub mod png;
-mod scale;
+pub(crate) mod scale;
 mod series;
 
 pub use png::PNG_SIGNATURE;

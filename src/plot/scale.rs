@@ -164,7 +164,18 @@ impl Ranged for AxisScale {
     }
 }
 
-fn axis_value(log: bool, v: f64) -> Option<f64> {
+impl AxisScale {
+    /// The fitted range in axis space, (lo, hi) with lo < hi (for the viewer's legend
+    /// placement, which fits its panels as the renderer does).
+    #[cfg(feature = "viewer")]
+    pub(crate) fn bounds(&self) -> (f64, f64) {
+        (self.lo, self.hi)
+    }
+}
+
+/// Axis-space coordinate of a value: itself, or log10 of it on a log axis (None where
+/// that is undefined or the value is not finite).
+pub(crate) fn axis_value(log: bool, v: f64) -> Option<f64> {
     if !v.is_finite() {
         None
     } else if log {

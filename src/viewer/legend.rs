@@ -8,6 +8,7 @@
 
 use super::plot::to_plot;
 use crate::figure::{Panel, SeriesStyle};
+use crate::plot::scale::AxisScale;
 use egui_plot::Corner;
 
 /// Approximate legend geometry in points (egui's default body text, measured on a
@@ -32,12 +33,19 @@ pub fn legend_corner(panel: &Panel, width: f32, height: f32) -> Corner {
         .filter(|l| !l.is_empty())
         .collect();
     let points = plot_points(panel);
-    let (Some(x), Some(y)) = (extent(&points, 0), extent(&points, 1)) else {
-        return Corner::RightTop;
-    };
-    if labels.is_empty() {
+    if points.is_empty() || labels.is_empty() {
         return Corner::RightTop;
     }
+    // The axes as the figure renderer fits them (explicit range, or the data padded).
+    let fitted = |axis, k: usize| {
+        let values = panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(move |p| p[k]));
+        let (lo, hi) = AxisScale::fit(axis, values).bounds();
+        (lo, hi - lo)
+    };
+    let (x, y) = (fitted(&panel.x, 0), fitted(&panel.y, 1));
     let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
     let box_w = ((BOX_PADDING + CHAR_WIDTH * longest as f64) / f64::from(width.max(1.0))).min(1.0);
     let box_h = (ROW_HEIGHT * (labels.len() as f64 + 0.5) / f64::from(height.max(1.0))).min(1.0);
@@ -95,16 +103,6 @@ fn plot_points(panel: &Panel) -> Vec<[f64; 2]> {
         out.extend(pts.into_iter().flatten());
     }
     out
-}
-
-/// (minimum, span) of one coordinate; None without points or with a zero span.
-fn extent(points: &[[f64; 2]], axis: usize) -> Option<(f64, f64)> {
-    let (lo, hi) = points
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p[axis]), hi.max(p[axis]))
-        });
-    (hi > lo).then_some((lo, hi - lo))
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 
 use super::legend::legend_corner;
 use crate::figure::{Axis, Figure, MARKER_COLOR, Marker, Panel, SeriesStyle, palette_color};
+use crate::plot::scale::axis_value;
 use egui::{Color32, Role, Ui, WidgetInfo};
 use egui_plot::{
     Bar, BarChart, GridInput, GridMark, HLine, Legend, Line, LineStyle, MarkerShape, Plot, Points,
@@ -19,13 +20,7 @@ fn color(rgb: [u8; 3]) -> Color32 {
 
 /// Axis coordinate of a value: log10 on a log axis (None where the log is undefined).
 pub(super) fn to_plot(axis: &Axis, v: f64) -> Option<f64> {
-    if !v.is_finite() {
-        None
-    } else if axis.log {
-        (v > 0.0).then(|| v.log10())
-    } else {
-        Some(v)
-    }
+    axis_value(axis.log, v)
 }
 
 /// The figure's value of a plot coordinate.

@@ -6,6 +6,7 @@
 //! estimated and under the work limits; an accepted table interpolates within its
 //! samples) hold on the inputs it starts from.
 
+use crate::support::corpus_files;
 use std::path::Path;
 
 mod experiment_file {
@@ -16,15 +17,9 @@ mod waveform_csv {
     include!("../../fuzz/bodies/waveform_csv.rs");
 }
 
-/// Every file's bytes in `dir` with extension `ext`.
+/// Every file's bytes in the repository folder `dir` with extension `ext`.
 fn files(dir: &str, ext: &str) -> Vec<Vec<u8>> {
-    let mut paths: Vec<_> = std::fs::read_dir(Path::new(dir))
-        .unwrap_or_else(|e| panic!("{dir}: {e}"))
-        .map(|e| e.expect("a directory entry").path())
-        .filter(|p| p.extension().is_some_and(|x| x == ext))
-        .collect();
-    paths.sort();
-    paths
+    corpus_files(dir, ext)
         .iter()
         .map(|p| std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
         .collect()

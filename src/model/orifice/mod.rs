@@ -34,9 +34,10 @@
 //! same factors (the matrix depends on the pressure only through ν, a and b, so A′Δu is a
 //! pointwise expression in Δu). The mean's derivative comes first, from the adjoint
 //! z = A⁻ᵀw of the quadrature weights, whose sweeps ride along with the factorisation and
-//! the back substitution; the derivative of the profile is finished in the commit. The caller then solves the scalar pressure equation and
-//! commits the profile at the pressure it found ([`Orifice::commit_linearised`]), exact to
-//! second order in the distance from the trial pressure. [`Orifice::trial_step`] and
+//! the back substitution; the derivative of the profile is finished in the commit. The
+//! caller then solves the scalar pressure equation and commits the profile at the
+//! pressure it found ([`Orifice::commit_linearised`]), exact to second order in the
+//! distance from the trial pressure. [`Orifice::trial_step`] and
 //! [`Orifice::commit`] are the plain step at a given inlet state.
 //!
 //! The rows of the system (stencil, wall condition, compressibility terms) are written in

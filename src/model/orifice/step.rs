@@ -18,11 +18,11 @@ use crate::model::tridiagonal::{MiddleRow, PairLayout, PairRows};
 
 /// The constant part of a pair of rows (one per lane, see [`PairLayout`]): the Laplacian
 /// stencil times Δt/2 towards the end of the matrix (negated: the matrix's entry), on the
-/// diagonal, and towards the middle (negated), s·m⁻²; the product of this pair's end entry with the previous pair's middle
-/// entry (the elimination's off-diagonal product, constant for the ν-scaled system); the
-/// quadrature weights of the cross-section mean; 1 for a row, 0 for the padding row, whose
-/// stencil and weight are zero and whose right-hand sides are multiplied by this, so that
-/// it stays the decoupled zero row it is.
+/// diagonal, and towards the middle (negated), s·m⁻²; the product of this pair's end
+/// entry with the previous pair's middle entry (the elimination's off-diagonal product,
+/// constant for the ν-scaled system); the quadrature weights of the cross-section mean;
+/// 1 for a row, 0 for the padding row, whose stencil and weight are zero and whose
+/// right-hand sides are multiplied by this, so that it stays the decoupled zero row it is.
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct PairStencil {
     neg_toward_end: Lanes,
