@@ -136,8 +136,11 @@ pub fn jet_kinetic_fluxes(s: &Sample, actuator: &Actuator, cubes: &mut Vec<f64>)
     };
     let a = s.cavity_density / ambient_density;
     let b = s.jet_velocity - a * s.inlet_velocity;
-    cubes.clear();
-    cubes.extend(orifice.profile().iter().map(|u| (a * u + b).powi(3)));
+    cubes.resize(orifice.n_points(), 0.0);
+    orifice.profile_into(cubes);
+    for u in cubes.iter_mut() {
+        *u = (a * *u + b).powi(3);
+    }
     (mean, k * cross_section_mean(orifice.radii(), cubes))
 }
 

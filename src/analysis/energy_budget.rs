@@ -226,6 +226,8 @@ struct Previous {
     v: Vec<f64>,
     /// The orifice's inlet profile at the unknowns (wall excluded).
     u: Vec<f64>,
+    /// Scratch for the new profile (every node), so that a step allocates nothing.
+    u_new: Vec<f64>,
 }
 
 /// Integrates an [`EnergyBudget`] sample by sample; call [`BudgetMeter::observe`]
@@ -272,6 +274,7 @@ impl BudgetMeter {
             w: vec![0.0; n],
             v: vec![0.0; n],
             u: vec![0.0; orifice_areas.len()],
+            u_new: vec![0.0; orifice_areas.len() + 1],
             ..Previous::default()
         };
         let rest_volume = actuator.device().cavity_volume();
@@ -410,7 +413,8 @@ impl BudgetMeter {
         } else {
             (0.0, 0.0)
         };
-        let u_new = orifice.profile();
+        orifice.profile_into(&mut p.u_new);
+        let u_new = &p.u_new;
         let (mut flow, mut kinetic, mut compressibility, mut shear) = (0.0, 0.0, 0.0, 0.0);
         let last = self.orifice_areas.len();
         for j in 0..last {
@@ -433,7 +437,7 @@ impl BudgetMeter {
         bud.orifice_kinetic_energy += rho * length * kinetic;
         bud.orifice_compressibility_work += dt * rho * length * compressibility;
         bud.orifice_dissipation += dt * air.dynamic_viscosity() * length * 2.0 * PI * shear;
-        p.u.copy_from_slice(&u_new[..last]);
+        p.u.copy_from_slice(&p.u_new[..last]);
     }
 }
 

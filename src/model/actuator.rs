@@ -135,6 +135,63 @@ const MAX_CORRECTIONS: usize = 30;
 /// model is a low-Mach one; a jet beyond Mach 10 is a diverging solution, not a flow.
 pub const RUNAWAY_MACH: f64 = 10.0;
 
+/// The end of a step, as its checks see it.
+struct StepEnds {
+    cavity: CavityState,
+    swept: f64,
+    centre: f64,
+    outlet: f64,
+}
+
+impl StepEnds {
+    /// True when the step may be accepted: a physical cavity state (finite, positive mass
+    /// and volume, finite pressure), finite plate and jet values, and no runaway growth
+    /// (see [`StepEnds::diagnose`]). The comparisons are false for a NaN, and combined
+    /// without short circuits, so that the test compiles to a few compares and one branch.
+    #[inline(always)]
+    fn within(&self, diaphragm_radius: f64, runaway_speed: f64) -> bool {
+        let c = &self.cavity;
+        let finite = |x: f64| x.abs() < f64::INFINITY;
+        (c.mass > 0.0)
+            & (c.mass < f64::INFINITY)
+            & (c.volume > 0.0)
+            & (c.volume < f64::INFINITY)
+            & finite(c.pressure)
+            & finite(self.swept)
+            & (self.centre.abs() <= diaphragm_radius)
+            & (self.outlet.abs() <= runaway_speed)
+    }
+
+    /// The error of a step [`StepEnds::within`] refused, in the order of the checks: a
+    /// non-physical cavity, non-finite values, then runaway growth (states no plate or
+    /// low-Mach orifice model can describe, caught while the numbers are still finite so
+    /// the error says when).
+    #[cold]
+    #[inline(never)]
+    fn diagnose(&self, time: f64, diaphragm_radius: f64) -> ModelError {
+        let c = &self.cavity;
+        let what = if !c.is_physical() || !c.pressure.is_finite() {
+            format!(
+                "non-physical cavity state (mass {:e} kg, volume {:e} m³)",
+                c.mass, c.volume
+            )
+        } else if !(self.swept.is_finite() && self.centre.is_finite() && self.outlet.is_finite()) {
+            "non-finite diaphragm deflection or jet velocity".into()
+        } else if self.centre.abs() > diaphragm_radius {
+            format!(
+                "runaway growth: centre deflection {:.3e} m exceeds the diaphragm radius {:.3e} m",
+                self.centre, diaphragm_radius
+            )
+        } else {
+            format!(
+                "runaway growth: jet velocity {:.3e} m/s exceeds {RUNAWAY_MACH} × the cavity gas's sound speed",
+                self.outlet
+            )
+        };
+        ModelError::Diverged { time, what }
+    }
+}
+
 /// The coupled actuator simulation.
 #[derive(Debug, Clone)]
 pub struct Actuator {
@@ -323,15 +380,6 @@ impl Actuator {
         if !rigid {
             self.plate.commit(pressure_mean, v_mean);
         }
-        if !new_cavity.is_physical() || !new_cavity.pressure.is_finite() {
-            return Err(ModelError::Diverged {
-                time: t1,
-                what: format!(
-                    "non-physical cavity state (mass {:e} kg, volume {:e} m³)",
-                    new_cavity.mass, new_cavity.volume
-                ),
-            });
-        }
         // ∫w dA is kept in O(1) per step by the plate (the same trapezoidal identity as the
         // state), and equals the cavity's own ΔV to round-off.
         let swept = if rigid {
@@ -364,30 +412,16 @@ impl Actuator {
         } else {
             0.0
         };
-        if !(swept.is_finite() && centre.is_finite() && outlet.is_finite()) {
-            return Err(ModelError::Diverged {
-                time: t1,
-                what: "non-finite diaphragm deflection or jet velocity".into(),
-            });
-        }
-        // Runaway growth: states no plate or low-Mach orifice model can describe,
-        // caught while the numbers are still finite so the error says when.
-        if centre.abs() > self.device.diaphragm.radius {
-            return Err(ModelError::Diverged {
-                time: t1,
-                what: format!(
-                    "runaway growth: centre deflection {:.3e} m exceeds the diaphragm radius {:.3e} m",
-                    centre, self.device.diaphragm.radius
-                ),
-            });
-        }
-        if outlet.abs() > self.runaway_speed {
-            return Err(ModelError::Diverged {
-                time: t1,
-                what: format!(
-                    "runaway growth: jet velocity {outlet:.3e} m/s exceeds {RUNAWAY_MACH} × the cavity gas's sound speed"
-                ),
-            });
+        // Every check of the step in one branch-free test: the common case pays a few
+        // comparisons, and only a failed step works out which check failed.
+        let ends = StepEnds {
+            cavity: new_cavity,
+            swept,
+            centre,
+            outlet,
+        };
+        if !ends.within(self.device.diaphragm.radius, self.runaway_speed) {
+            return Err(ends.diagnose(t1, self.device.diaphragm.radius));
         }
         self.previous_pressure = (old.pressure, self.previous_pressure.0);
         self.cavity = new_cavity;

@@ -102,6 +102,13 @@ pub struct MiddleRow {
     pub weight: f64,
 }
 
+/// Pairs between two restarts of the continuant in [`Twisted::factor_eliminate`]: θ grows
+/// by about a pivot per pair, and eight pairs of pivots up to 10³⁸ stay inside f64's range.
+/// A ν-scaled orifice row's pivot is about its diagonal, 1/ν + Δt/Δr² (≈ 10⁵ for the
+/// shipped devices); 10³⁸ would take a grid spacing ~10¹⁶ times below √(νΔt). Eight
+/// pairs measured faster than four (one restart in the chain at N = 20 instead of two).
+const CONTINUANT_RUN: usize = 8;
+
 /// The factors of a twisted factorisation.
 #[derive(Debug, Clone)]
 pub struct Twisted {
@@ -181,20 +188,37 @@ impl Twisted {
     ) -> (f64, f64) {
         let factors = &mut self.factors[..self.layout.pairs];
         let x = &mut x[..factors.len()];
-        // The serial chain of a pair is one multiply-subtract and one (two-wide) division;
-        // the adjoint's chain (one multiply-subtract, a pair behind) runs beside it.
-        let (mut q, mut ahead, mut x_prev) = (Lanes::default(), Lanes::default(), Lanes::default());
+        // The pivots d_p = d̃_p − c_p/d_{p−1} (d̃ the diagonal, c the coupling) are ratios
+        // θ_p/θ_{p−1} of the continuant θ_p = d̃_p·θ_{p−1} − c_p·θ_{p−2}, whose serial
+        // chain is a multiply and a subtract; the division that gives 1/d_p hangs off it
+        // instead of sitting in it, as in the continued fraction d_p = d̃_p − c_p/d_{p−1}.
+        // Every `CONTINUANT_RUN` pairs θ restarts from (1, 1/d_p), so that it cannot
+        // overflow, at the price of one division in the chain per run. The elimination's
+        // chain (one multiply-subtract) and the adjoint's (the same, a pair behind) run
+        // beside it.
+        let one = Lanes::splat(1.0);
+        let (mut theta, mut theta_prev) = (one, Lanes::default());
+        let (mut ahead, mut x_prev) = (Lanes::default(), Lanes::default());
         let mut y = Lanes::default();
-        for ((f, x), r) in factors.iter_mut().zip(x.iter_mut()).zip(rows) {
-            if ADJOINT {
-                y = r.weight - ahead * y;
+        let mut rows = rows;
+        let mut q = Lanes::default();
+        for (factors, x) in factors
+            .chunks_mut(CONTINUANT_RUN)
+            .zip(x.chunks_mut(CONTINUANT_RUN))
+        {
+            for ((f, x), r) in factors.iter_mut().zip(x.iter_mut()).zip(&mut rows) {
+                if ADJOINT {
+                    y = r.weight - ahead * y;
+                }
+                (theta, theta_prev) = (r.diag * theta - r.coupling * theta_prev, theta);
+                q = theta_prev / theta;
+                let behind = r.toward_end * q;
+                ahead = r.toward_middle * q;
+                x_prev = r.rhs * q - behind * x_prev;
+                *f = [q, behind, ahead, y];
+                *x = x_prev;
             }
-            q = Lanes::splat(1.0) / (r.diag - r.coupling * q);
-            let behind = r.toward_end * q;
-            ahead = r.toward_middle * q;
-            x_prev = r.rhs * q - behind * x_prev;
-            *f = [q, behind, ahead, y];
-            *x = x_prev;
+            (theta, theta_prev) = (one, q);
         }
         let [above_ahead, below_ahead] = ahead.to_array();
         let [x_above, x_below] = x_prev.to_array();
@@ -430,6 +454,57 @@ mod tests {
                     (x2[j] - b).abs() < 1e-14,
                     "m = {m}, row {j}: {} vs {b}",
                     x2[j]
+                );
+            }
+        }
+    }
+
+    /// The Thomas algorithm in natural order, with the pivots as the continued fraction
+    /// d_j = b_j − a_j·c_{j−1}/d_{j−1}: the reference for long systems.
+    fn thomas(rows: &[Row]) -> Vec<f64> {
+        let m = rows.len();
+        let (mut upper, mut y) = (vec![0.0; m], vec![0.0; m]);
+        for (j, &(a, b, c, r)) in rows.iter().enumerate() {
+            let (u_prev, y_prev) = if j > 0 {
+                (upper[j - 1], y[j - 1])
+            } else {
+                (0.0, 0.0)
+            };
+            let d = b - a * u_prev;
+            upper[j] = c / d;
+            y[j] = (r - a * y_prev) / d;
+        }
+        for j in (0..m.saturating_sub(1)).rev() {
+            y[j] -= upper[j] * y[j + 1];
+        }
+        y
+    }
+
+    /// Long systems run the continuant through many restarts ([`CONTINUANT_RUN`]); with
+    /// the diagonal at the orifice's scale (10⁵, so θ grows by 10⁴⁰ per run) they agree
+    /// with the continued fraction's Thomas solve to round-off.
+    #[test]
+    fn long_systems_match_the_thomas_algorithm_through_the_continuant_restarts() {
+        for (m, scale) in [
+            (15, 1.0),
+            (16, 1.0),
+            (17, 1.0),
+            (34, 1.0),
+            (201, 1e5),
+            (20_001, 1e5),
+        ] {
+            let scaled: Vec<Row> = rows(m, |f| (0.37 * f).sin() + 0.2)
+                .into_iter()
+                .map(|(a, b, c, r)| (scale * a, scale * b, scale * c, r))
+                .collect();
+            let mut t = Twisted::new(m);
+            let x = solve(&mut t, &scaled, true);
+            let reference = thomas(&scaled);
+            let size = reference.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+            for (j, (x, y)) in x.iter().zip(&reference).enumerate() {
+                assert!(
+                    (x - y).abs() <= 1e-13 * size,
+                    "m = {m}, row {j}: {x} vs Thomas {y}"
                 );
             }
         }

@@ -93,7 +93,7 @@ fn steady_poiseuille_matches_eq_25() {
         );
 
         let mut worst = 0.0_f64;
-        for (&r, &u) in orifice.radii().iter().zip(orifice.profile()) {
+        for (&r, u) in orifice.radii().iter().zip(orifice.profile()) {
             let exact = gauge / (4.0 * mu * length) * (radius * radius - r * r);
             worst = worst.max((u - exact).abs() / centre);
         }
@@ -109,7 +109,7 @@ fn steady_poiseuille_matches_eq_25() {
             worst < 1e-10 && mean_error < 1e-10,
             "N = {n}: not exact: {worst:e}, {mean_error:e}"
         );
-        let recomputed = cross_section_mean(orifice.radii(), orifice.profile());
+        let recomputed = cross_section_mean(orifice.radii(), &orifice.profile());
         assert!((recomputed - orifice.mean_velocity()).abs() < 1e-14 * mean_exact);
     }
 }

@@ -66,7 +66,7 @@ fn steady_slip_poiseuille_is_exact() {
             .radii()
             .iter()
             .zip(o.profile())
-            .map(|(&r, &u)| (u - exact.velocity(r)).abs() / centre)
+            .map(|(&r, u)| (u - exact.velocity(r)).abs() / centre)
             .fold(0.0, f64::max);
         let mean_error = (o.mean_velocity() / exact.mean_velocity() - 1.0).abs();
         println!(
@@ -242,7 +242,7 @@ fn committed_mean_includes_the_slip_wall() {
     for step in 0..100 {
         o.trial_step(&ambient_density_input(step as f64, step as f64 + 1.0));
         o.commit();
-        let mean = cross_section_mean(o.radii(), o.profile());
+        let mean = cross_section_mean(o.radii(), &o.profile());
         assert!(
             (mean - o.mean_velocity()).abs() < 1e-13 * mean.abs().max(1e-30),
             "step {step}"
@@ -332,7 +332,7 @@ fn linearised_commit_leaves_the_natural_profile_on_every_grid() {
                 assert_eq!(u.len(), n);
                 let scale = u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
                 assert!(scale > 0.0, "N = {n}: the flow moves");
-                let mean = cross_section_mean(o.radii(), u);
+                let mean = cross_section_mean(o.radii(), &u);
                 assert!(
                     (mean - o.mean_velocity()).abs() <= 1e-13 * scale,
                     "N = {n}, slip {}: mean {mean:e} vs committed {:e}",

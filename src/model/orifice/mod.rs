@@ -132,10 +132,6 @@ pub struct Orifice {
     /// Committed profile u1^n at the unknowns, m/s, by pairs of rows, followed by the
     /// middle row's value in both lanes (the last pair's middle-side neighbour).
     u: Vec<Lanes>,
-    /// The same profile in natural order, axis to wall (the wall entry 0 without slip),
-    /// after one leading slot: node j at index j + 1. The slot takes the padding row's
-    /// (zero) value, so that the commit writes both lanes of every pair without a branch.
-    profile: Vec<f64>,
     /// The Δ-form system's factors.
     system: Twisted,
     /// Increment Δu of the last (trial or linearised) step by pairs of rows, m/s, and its
@@ -232,7 +228,6 @@ impl Orifice {
             stencil,
             middle_stencil: rows[layout.middle],
             u: vec![Lanes::default(); layout.pairs + 1],
-            profile: vec![0.0; n + 1],
             delta: vec![Lanes::default(); layout.pairs],
             delta_middle: 0.0,
             slope: vec![Lanes::default(); layout.pairs],
@@ -259,8 +254,34 @@ impl Orifice {
     }
 
     /// Committed inlet velocity u1 at the nodes, m/s (axis first, wall last).
-    pub fn profile(&self) -> &[f64] {
-        &self.profile[1..]
+    pub fn profile(&self) -> Vec<f64> {
+        let mut profile = vec![0.0; self.radii.len()];
+        self.profile_into(&mut profile);
+        profile
+    }
+
+    /// [`Orifice::profile`] written into `out` (length [`Orifice::n_points`]), without
+    /// allocating: for observers that read it every step. The step keeps the profile in
+    /// its solver's pair order only; gathering it here, when asked, keeps a natural-order
+    /// copy out of every step (≈ 50 of its ≈ 2 600 instructions at N = 20).
+    pub fn profile_into(&self, out: &mut [f64]) {
+        let layout = self.system.layout();
+        let m = layout.rows;
+        let out = &mut out[..=m];
+        for (p, u) in self.u[..layout.pairs].iter().enumerate() {
+            let (top, bottom) = layout.rows_of(p);
+            if let Some(j) = top {
+                out[j] = u.top();
+            }
+            out[bottom] = u.bottom();
+        }
+        out[layout.middle] = self.u[layout.pairs].top();
+        let (near, far) = self.wall;
+        out[m] = if self.slip.is_some() {
+            near * out[m - 1] + far * out[m - 2]
+        } else {
+            0.0
+        };
     }
 
     /// Node radii, m (uniform, from 0 to R_o).
@@ -276,7 +297,6 @@ impl Orifice {
     /// Returns the flow to rest and discards any pending trial step.
     pub fn reset(&mut self) {
         self.u.fill(Lanes::default());
-        self.profile.fill(0.0);
         self.delta.fill(Lanes::default());
         self.slope.fill(Lanes::default());
         self.mean_committed = 0.0;

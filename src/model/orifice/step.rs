@@ -255,21 +255,14 @@ impl Orifice {
                 (pressure_change, mean + pressure_change * mean_slope)
             }
         };
-        // The profile in natural order (see the `profile` field): pair p's top lane is
-        // node p − t (t the padding rows, at slot 1 − t + p), its bottom lane node m−1−p
-        // (slot m − p), the middle row node k (slot k + 1), the wall node m (slot m + 1).
-        let layout = self.system.layout();
-        let (pairs, k, m) = (layout.pairs, layout.middle, layout.rows);
+        let pairs = self.system.layout().pairs;
         let (u, u_middle) = self.u.split_at_mut(pairs);
-        let (head, tail) = self.profile.split_at_mut(k + 2);
-        let (tops, bottoms) = (&mut head[1 + k - pairs..=k], &mut tail[..pairs]);
-        // All cut to `pairs`, so that the indices below need no checks.
+        // Both cut to `pairs`, so that the indices below need no checks.
         let (u, delta) = (&mut u[..pairs], &self.delta[..pairs]);
         // A padding row's Δu and slope are zero, so its value stays zero.
         let mut write = |p: usize, slope: Lanes| {
             let u = &mut u[p];
             *u = *u + (delta[p] + change * slope);
-            (tops[p], bottoms[pairs - 1 - p]) = (u.top(), u.bottom());
         };
         if matches!(self.pending, Pending::Linearised { .. }) {
             // The slope's back substitution, fused with the update.
@@ -280,11 +273,6 @@ impl Orifice {
         }
         let u_middle = &mut u_middle[0];
         *u_middle = *u_middle + Lanes::splat(self.delta_middle + change * self.slope_middle);
-        head[k + 1] = u_middle.top();
-        if self.slip.is_some() {
-            let (near, far) = self.wall;
-            self.profile[m + 1] = near * self.profile[m] + far * self.profile[m - 1];
-        }
         self.mean_committed = mean;
         self.pending = Pending::None;
     }
