@@ -152,7 +152,20 @@ impl Twisted {
         rows: impl Iterator<Item = PairRows>,
         middle: MiddleRow,
     ) -> f64 {
-        self.factor::<false>(x, rows, middle).0
+        self.factor::<false, CONTINUANT_RUN>(x, rows, middle).0
+    }
+
+    /// [`Twisted::factor_eliminate`] with the pivots as the continued fraction
+    /// q_p = 1/(d̃_p − c_p·q_{p−1}) (the continuant restarted at every pair is exactly
+    /// that), the algorithm before the continuant: the orifice's test oracle uses it.
+    #[cfg(test)]
+    pub(crate) fn factor_eliminate_continued_fraction(
+        &mut self,
+        x: &mut [Lanes],
+        rows: impl Iterator<Item = PairRows>,
+        middle: MiddleRow,
+    ) -> f64 {
+        self.factor::<false, 1>(x, rows, middle).0
     }
 
     /// [`Twisted::factor_eliminate`], and in the same pass the first half of the
@@ -175,12 +188,13 @@ impl Twisted {
         rows: impl Iterator<Item = PairRows>,
         middle: MiddleRow,
     ) -> (f64, f64) {
-        self.factor::<true>(x, rows, middle)
+        self.factor::<true, CONTINUANT_RUN>(x, rows, middle)
     }
 
-    /// The factorisation and elimination, with the adjoint's first sweep when `ADJOINT`.
+    /// The factorisation and elimination, with the adjoint's first sweep when `ADJOINT`, the
+    /// continuant restarted every `RUN` pairs.
     #[inline(always)]
-    fn factor<const ADJOINT: bool>(
+    fn factor<const ADJOINT: bool, const RUN: usize>(
         &mut self,
         x: &mut [Lanes],
         rows: impl Iterator<Item = PairRows>,
@@ -202,10 +216,7 @@ impl Twisted {
         let mut y = Lanes::default();
         let mut rows = rows;
         let mut q = Lanes::default();
-        for (factors, x) in factors
-            .chunks_mut(CONTINUANT_RUN)
-            .zip(x.chunks_mut(CONTINUANT_RUN))
-        {
+        for (factors, x) in factors.chunks_mut(RUN).zip(x.chunks_mut(RUN)) {
             for ((f, x), r) in factors.iter_mut().zip(x.iter_mut()).zip(&mut rows) {
                 if ADJOINT {
                     y = r.weight - ahead * y;

@@ -2,8 +2,10 @@
 //! tests only. There the mean's derivative was wᵀ of the solved derivative of the profile
 //! (a second elimination and back substitution after the first solve, before the pressure
 //! balance could start); now it is zᵀ(f′ − A′Δu) with the adjoint z = A⁻ᵀw, found beside
-//! the first solve. The two agree to round-off, and this module's test holds the coupled
-//! runs of both to 1e-12 relative at every step.
+//! the first solve. And there the pivots were the continued fraction
+//! q_p = 1/(d̃_p − c_p·q_{p−1}), now ratios of a continuant
+//! ([`crate::model::tridiagonal`]). The two agree to round-off, and this module's test
+//! holds the coupled runs of both to 1e-12 relative at every step.
 
 use super::{Orifice, OrificeLinearisation, OrificeStepInput, Pending};
 use crate::model::lanes::Lanes;
@@ -113,8 +115,8 @@ mod tests {
     }
 
     /// One linearisation of a developed Crook orifice flow by both algorithms: the same
-    /// step bit for bit (the first solve is shared), the same mean slope to round-off, and
-    /// after commits at the same pressure change the same profile to round-off.
+    /// step, mean slope and, after commits at the same pressure change, profile, to
+    /// round-off.
     #[test]
     fn one_linearisation_matches_the_oracle() {
         let device = Device::crook();
@@ -138,7 +140,17 @@ mod tests {
         oracle.use_reference_linearisation();
         let fast = orifice.linearise(&input(300), 1.0 / kt);
         let slow = oracle.linearise(&input(300), 1.0 / kt);
-        assert_eq!(fast.step, slow.step);
+        // The first solve differs only in the pivots' rounding (continuant against
+        // continued fraction).
+        for (x, y) in [
+            (fast.step.mean_inlet_velocity, slow.step.mean_inlet_velocity),
+            (fast.step.inlet_mass_flow, slow.step.inlet_mass_flow),
+        ] {
+            assert!(
+                (x - y).abs() <= 1e-14 * y.abs(),
+                "step {x:e} vs oracle {y:e}"
+            );
+        }
         let (a, b) = (
             fast.mean_inlet_velocity_slope,
             slow.mean_inlet_velocity_slope,

@@ -364,6 +364,14 @@ impl Orifice {
             self.system
                 .factor_eliminate_adjoint(&mut self.delta, rows, middle)
         } else {
+            #[cfg(test)]
+            if self.reference {
+                let system = &mut self.system;
+                return (
+                    system.factor_eliminate_continued_fraction(&mut self.delta, rows, middle),
+                    0.0,
+                );
+            }
             (
                 self.system.factor_eliminate(&mut self.delta, rows, middle),
                 0.0,
