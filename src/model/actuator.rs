@@ -1,11 +1,13 @@
 //! The coupled actuator: diaphragm + PZT, cavity and orifice advanced together.
 //!
 //! One step n → n+1 (Δt fixed):
-//! 1. the plate's unloaded response is formed once ([`PlateStepper::begin_step`]), before
-//!    the orifice's linearisation of step 2, which does not depend on it: the end of the
-//!    plate's dependency chains then overlaps the start of the orifice's (measured: 5 %
-//!    faster at N = 20 than the other order; each part is ~10³ instructions, more than
-//!    the processor looks ahead, so the two overlap only where they meet);
+//! 1. the plate's unloaded response is formed once ([`PlateStepper::begin_step`]), between
+//!    the factorisation and the back substitution of the orifice's first linearisation of
+//!    step 2, which does not depend on it ([`Orifice::linearise_with`]): its dependency
+//!    chains then overlap the end of the one and the start of the other (each part is
+//!    ~10³ instructions, more than the processor looks ahead, so independent parts
+//!    overlap only where they meet in the instruction stream: measured 7 % faster at
+//!    N = 20 than after the linearisation);
 //! 2. the end-of-step cavity pressure P solves P = P_eos(M(P)/V(P)) with
 //!    M(P) = M^n − Δt(ṁ^n + ṁ(P))/2: the plate's swept volume is affine in P (O(1) per
 //!    evaluation), and the orifice step is linearised in P about a predicted pressure
@@ -467,13 +469,10 @@ impl Actuator {
         // Predictor: quadratic extrapolation of P.
         let (p_1, p_2) = self.previous_pressure;
         let mut trial = 3.0 * old.pressure - 3.0 * p_1 + p_2;
-        // The plate's unloaded response first: independent of the orifice, and in this
-        // order the end of its chains overlaps the start of the orifice's.
-        if !rigid {
-            plate.begin_step();
-        }
+        // The plate's unloaded response inside the first linearisation (module docs, 1).
+        let mut plate_pending = !rigid;
         for evaluation in 1..=MAX_CORRECTIONS {
-            let linear = orifice.linearise(
+            let linear = orifice.linearise_with(
                 &OrificeStepInput {
                     inlet_pressure_old: old.pressure,
                     inlet_pressure_new: trial,
@@ -481,6 +480,12 @@ impl Actuator {
                     inlet_density_new: self.gas.density(trial),
                 },
                 self.gas.density_slope(trial),
+                || {
+                    if plate_pending {
+                        plate.begin_step();
+                        plate_pending = false;
+                    }
+                },
             );
             // The plate's unloaded response after the orifice's solves: the two are
             // independent, and in this order the plate's work overlaps the end of the

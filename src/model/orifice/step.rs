@@ -205,12 +205,26 @@ impl Orifice {
         input: &OrificeStepInput,
         density_slope: f64,
     ) -> OrificeLinearisation {
+        self.linearise_with(input, density_slope, || {})
+    }
+
+    /// [`Orifice::linearise`], calling `between` after the factorisation and before the
+    /// back substitution: independent work placed there overlaps both.
+    #[inline(always)]
+    pub fn linearise_with(
+        &mut self,
+        input: &OrificeStepInput,
+        density_slope: f64,
+        between: impl FnOnce(),
+    ) -> OrificeLinearisation {
         #[cfg(test)]
         if self.reference {
+            between();
             return self.linearise_reference(input, density_slope);
         }
         let c = self.coefficients(input);
         let (x_mid, z_mid) = self.factor_eliminate::<true>(&c);
+        between();
         let d = self.slope_terms(&c, density_slope);
         // All cut to the factors' length, so that the visits' indices need no checks.
         let pairs = self.system.layout().pairs;
