@@ -487,9 +487,6 @@ impl Actuator {
                     }
                 },
             );
-            // The plate's unloaded response after the orifice's solves: the two are
-            // independent, and in this order the plate's work overlaps the end of the
-            // orifice's dependency chains.
             let swept = if rigid {
                 0.0
             } else {
