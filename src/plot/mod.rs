@@ -15,6 +15,7 @@
 //! scaled accordingly ([`RenderOptions`]). Axis ranges, ticks and clipping are in
 //! `scale`; any input renders (empty panels show "no data"), nothing panics.
 
+mod canvas;
 mod draw;
 mod legend;
 pub mod png;
@@ -151,7 +152,8 @@ fn png_bytes(fig: &Figure, opts: &RenderOptions) -> Result<Vec<u8>, String> {
     guarded(|| {
         let mut buf = vec![0u8; cw as usize * ch as usize * 3];
         {
-            let root = BitMapBackend::with_buffer(&mut buf, (cw, ch)).into_drawing_area();
+            let root = canvas::FastLines(BitMapBackend::with_buffer(&mut buf, (cw, ch)))
+                .into_drawing_area();
             draw::draw_figure(
                 &root,
                 fig,
