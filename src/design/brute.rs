@@ -16,7 +16,7 @@
 //! bounding box keeps them; it shrinks only as fast as the margin τ.
 
 use crate::design::DesignError;
-use crate::design::problem::{DESIGN_VARIABLES, DesignProblem, DesignVector, VARIABLE_NAMES};
+use crate::design::problem::{DESIGN_VARIABLES, DesignProblem, DesignVector, RO, VARIABLE_NAMES};
 use rayon::prelude::*;
 
 /// Grid and zoom settings.
@@ -157,6 +157,11 @@ fn grid_axes(current: &LogBox, n: usize) -> Vec<Vec<f64>> {
 }
 
 /// Every grid point that meets the requirements, on all cores, in grid order.
+///
+/// The orifice radius is the grid's fastest axis: the points are walked as one stem per
+/// combination of the other four sizes ([`DesignProblem::stem`]: the plate laws, the
+/// pressure jump, Eqs. 20 and 27) completed at every radius of the axis, the same numbers
+/// as a full evaluation of each point. The sizes' exponentials are taken once per axis.
 fn feasible_points(
     problem: &DesignProblem,
     axes: &[Vec<f64>],
@@ -165,22 +170,44 @@ fn feasible_points(
 ) -> Result<Vec<Point>, DesignError> {
     let stopped = std::sync::atomic::AtomicBool::new(false);
     let relaxed = std::sync::atomic::Ordering::Relaxed;
-    let points = (0..total)
+    let sizes: Vec<Vec<f64>> = axes
+        .iter()
+        .map(|axis| axis.iter().map(|y| y.exp()).collect())
+        .collect();
+    let (radius_logs, radii) = (&axes[RO], &sizes[RO]);
+    let per_stem = radii.len();
+    // Stems between two reads of the stop request: about POLL_POINTS grid points.
+    let poll_stems = (POLL_POINTS / per_stem).max(1);
+    let points = (0..total / per_stem)
         .into_par_iter()
-        .filter_map(|mut k| {
-            if stopped.load(relaxed) || (k.is_multiple_of(POLL_POINTS) && stop()) {
+        .flat_map_iter(|stem_index| {
+            let mut points = Vec::new();
+            if stopped.load(relaxed) || (stem_index.is_multiple_of(poll_stems) && stop()) {
                 stopped.store(true, relaxed);
-                return None;
+                return points;
             }
-            let mut y = [0.0; DESIGN_VARIABLES];
-            for (i, axis) in axes.iter().enumerate() {
-                y[i] = axis[k % axis.len()];
-                k /= axis.len();
+            let (mut y, mut x) = ([0.0; DESIGN_VARIABLES], [0.0; DESIGN_VARIABLES]);
+            let mut k = stem_index;
+            for i in (0..DESIGN_VARIABLES).filter(|&i| i != RO) {
+                let n = axes[i].len();
+                (y[i], x[i]) = (axes[i][k % n], sizes[i][k % n]);
+                k /= n;
             }
-            let x = y.map(f64::exp);
-            let perf = problem.evaluate(&DesignVector::from_slice(&x)).ok()?;
-            (perf.velocity.is_finite() && problem.is_feasible(&perf, FEASIBILITY_SLACK))
-                .then_some((perf.velocity, y))
+            let design = DesignVector::from_slice(&x);
+            let plate = problem
+                .laws
+                .predict(design.diaphragm_radius, design.diaphragm_thickness);
+            let stem = problem.stem(&design, &plate);
+            for (&y_ro, &ro) in radius_logs.iter().zip(radii) {
+                let Ok(perf) = problem.evaluate_stem(&stem, ro) else {
+                    continue;
+                };
+                if perf.velocity.is_finite() && problem.is_feasible(&perf, FEASIBILITY_SLACK) {
+                    y[RO] = y_ro;
+                    points.push((perf.velocity, y));
+                }
+            }
+            points
         })
         .collect();
     if stopped.load(relaxed) {

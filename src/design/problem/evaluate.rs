@@ -22,16 +22,66 @@ impl DesignProblem {
         x: &DesignVector,
         plate: &PlateResponse,
     ) -> ModelResult<Performance> {
+        self.evaluate_stem(&self.stem(x, plate), x.orifice_radius)
+    }
+
+    /// The part of [`evaluate_with_plate`](Self::evaluate_with_plate) that does not depend
+    /// on the orifice radius (`x.orifice_radius` is ignored): the brute force's grid varies
+    /// the radius fastest, so it evaluates this once per radius axis, not once per point
+    /// (the two sixth roots of Eqs. 20 and 27, `pow`, were a fifth of its time).
+    pub(crate) fn stem(&self, x: &DesignVector, plate: &PlateResponse) -> Stem {
         let r = &self.requirements;
         let air = r.template.air;
-        let (ro, l, h, rd, td) = (
-            x.orifice_radius,
+        let (l, h, rd, td) = (
             x.orifice_length,
             x.cavity_height,
             x.diaphragm_radius,
             x.diaphragm_thickness,
         );
-        let volume = theory::cylindrical_cavity_volume(rd, h)?;
+        let volume = theory::cylindrical_cavity_volume(rd, h);
+        let f1 = plate.mode1_frequency_hz;
+        let w_free = plate.mean_deflection_per_field * r.drive_field;
+        let kappa = if r.back_pressure {
+            air.ambient_pressure * plate.mean_deflection_per_pressure / h
+        } else {
+            0.0
+        };
+        let w = w_free / (1.0 + kappa);
+        let piezo_thickness = self.laws.piezo_thickness_ratio * td;
+        let radii = |v: f64| {
+            Ok::<_, crate::error::ModelError>((
+                theory::helmholtz_threshold_radius(&air, l, v)?,
+                theory::optimal_orifice_radius(&air, l, v)?,
+            ))
+        };
+        Stem {
+            design: *x,
+            plate: *plate,
+            radii: volume.clone().and_then(radii),
+            volume,
+            diaphragm_response_time: r.diaphragm_response_radians / (2.0 * PI * f1),
+            free_mean_deflection: w_free,
+            back_pressure_ratio: kappa,
+            mean_deflection: w,
+            pressure_jump: theory::pressure_jump(&air, w, h),
+            piezo_thickness,
+        }
+    }
+
+    /// Completes a [`stem`](Self::stem) at an orifice radius: the same numbers, and the
+    /// same first error, as [`evaluate_with_plate`](Self::evaluate_with_plate) of the
+    /// stem's design with that radius (the stem's parts are taken in the order the
+    /// formulas need them).
+    pub(crate) fn evaluate_stem(&self, stem: &Stem, ro: f64) -> ModelResult<Performance> {
+        let r = &self.requirements;
+        let air = r.template.air;
+        let plate = &stem.plate;
+        let x = DesignVector {
+            orifice_radius: ro,
+            ..stem.design
+        };
+        let (l, rd) = (x.orifice_length, x.diaphragm_radius);
+        let volume = stem.volume.clone()?;
         let zeta = theory::damping_ratio(&air, ro, l, volume)?;
         let lambda = theory::viscous_decay_rate(&air, ro)?;
         let omega_n = theory::orifice_oscillator_natural_frequency(&air, ro, l, volume)?;
@@ -42,26 +92,18 @@ impl DesignProblem {
             PuffTimeModel::QuasiSteady => tau_qs.max(envelope),
             PuffTimeModel::SlowRoot => tau_slow,
         };
-        let f1 = plate.mode1_frequency_hz;
-        let tau_d = r.diaphragm_response_radians / (2.0 * PI * f1);
-        let w_free = plate.mean_deflection_per_field * r.drive_field;
-        let w0_free = plate.centre_deflection_per_field * r.drive_field;
-        let kappa = if r.back_pressure {
-            air.ambient_pressure * plate.mean_deflection_per_pressure / h
-        } else {
-            0.0
-        };
-        let w = w_free / (1.0 + kappa);
-        let dp = theory::pressure_jump(&air, w, h)?;
+        let tau_d = stem.diaphragm_response_time;
+        let dp = stem.pressure_jump.clone()?;
         let visc = theory::viscous_peak_velocity(&air, ro, l, dp)?;
         let inv = theory::inviscid_peak_velocity(&air, ro, l, volume, dp)?;
         let velocity = if r.inviscid_cap { visc.min(inv) } else { visc };
-        let piezo_thickness = self.laws.piezo_thickness_ratio * td;
+        let knudsen = demands::knudsen_number(&air, 2.0 * ro)?;
+        let (helmholtz_radius, velocity_optimal_radius) = stem.radii.clone()?;
         Ok(Performance {
-            design: *x,
+            design: x,
             piezo_radius: self.laws.piezo_radius_ratio * rd,
-            piezo_thickness,
-            drive_voltage: r.drive_field * piezo_thickness,
+            piezo_thickness: stem.piezo_thickness,
+            drive_voltage: r.drive_field * stem.piezo_thickness,
             cavity_volume: volume,
             damping_ratio: zeta,
             puff_time_quasi_steady: tau_qs,
@@ -70,23 +112,41 @@ impl DesignProblem {
             oscillating: zeta < 1.0 - OSCILLATION_TOLERANCE,
             envelope_time: envelope,
             puff_time: puff,
-            mode1_frequency_hz: f1,
+            mode1_frequency_hz: plate.mode1_frequency_hz,
             critical_damping: plate.critical_damping,
             diaphragm_response_time: tau_d,
             response_time: puff + tau_d,
-            free_mean_deflection: w_free,
-            free_centre_deflection: w0_free,
-            back_pressure_ratio: kappa,
-            mean_deflection: w,
+            free_mean_deflection: stem.free_mean_deflection,
+            free_centre_deflection: plate.centre_deflection_per_field * r.drive_field,
+            back_pressure_ratio: stem.back_pressure_ratio,
+            mean_deflection: stem.mean_deflection,
             pressure_jump: dp,
             viscous_velocity: visc,
             inviscid_velocity: inv,
             velocity,
-            knudsen: demands::knudsen_number(&air, 2.0 * ro)?,
+            knudsen,
             area_ratio: (ro / rd).powi(2),
             length_to_radius: l / ro,
-            helmholtz_radius: theory::helmholtz_threshold_radius(&air, l, volume)?,
-            velocity_optimal_radius: theory::optimal_orifice_radius(&air, l, volume)?,
+            helmholtz_radius,
+            velocity_optimal_radius,
         })
     }
+}
+
+/// What an evaluation computes without the orifice radius ([`DesignProblem::stem`]):
+/// values, and the errors of the formulas that failed, to be raised where the full
+/// evaluation would raise them.
+#[derive(Debug, Clone)]
+pub(crate) struct Stem {
+    design: DesignVector,
+    plate: PlateResponse,
+    volume: ModelResult<f64>,
+    diaphragm_response_time: f64,
+    free_mean_deflection: f64,
+    back_pressure_ratio: f64,
+    mean_deflection: f64,
+    pressure_jump: ModelResult<f64>,
+    piezo_thickness: f64,
+    /// Eqs. 20 and 27: the Helmholtz threshold and velocity-optimal radii.
+    radii: ModelResult<(f64, f64)>,
 }
