@@ -246,3 +246,101 @@ fn zoomed(
     }
     next
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::studies::design::requirements;
+
+    /// The grid walked point by point with a full evaluation each, as it was written first.
+    fn feasible_points_one_by_one(
+        problem: &DesignProblem,
+        axes: &[Vec<f64>],
+        total: usize,
+    ) -> Vec<Point> {
+        (0..total)
+            .filter_map(|mut k| {
+                let mut y = [0.0; DESIGN_VARIABLES];
+                for (i, axis) in axes.iter().enumerate() {
+                    y[i] = axis[k % axis.len()];
+                    k /= axis.len();
+                }
+                let x = y.map(f64::exp);
+                let perf = problem.evaluate(&DesignVector::from_slice(&x)).ok()?;
+                (perf.velocity.is_finite() && problem.is_feasible(&perf, FEASIBILITY_SLACK))
+                    .then_some((perf.velocity, y))
+            })
+            .collect()
+    }
+
+    fn flight_problem() -> DesignProblem {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("experiments")
+            .join("design_flight.toml");
+        let exp = crate::experiment::load(&path).expect("design_flight.toml");
+        DesignProblem::new(requirements(&exp).expect("requirements")).expect("problem")
+    }
+
+    #[test]
+    fn stems_find_the_points_a_full_evaluation_of_each_finds() {
+        let problem = flight_problem();
+        let outer = outer_box(&problem).expect("box");
+        // The whole fabrication box, most of its points infeasible.
+        for n in [5, 7] {
+            let axes = grid_axes(&outer, n);
+            let total = axes.iter().map(Vec::len).product();
+            let by_stems = feasible_points(&problem, &axes, total, &|| false).expect("grid");
+            let one_by_one = feasible_points_one_by_one(&problem, &axes, total);
+            assert!(
+                !one_by_one.is_empty(),
+                "n = {n}: no feasible point to compare"
+            );
+            assert_eq!(by_stems, one_by_one, "n = {n}");
+        }
+    }
+
+    #[test]
+    fn a_stem_raises_the_error_the_full_evaluation_meets_first() {
+        use crate::design::plate_law::PlateResponse;
+        use crate::error::ModelError;
+        let problem = flight_problem();
+        let centre = outer_box(&problem)
+            .expect("box")
+            .map(|(lo, hi)| (0.5 * (lo + hi)).exp());
+        let x = DesignVector::from_slice(&centre);
+        let plate = problem
+            .laws
+            .predict(x.diaphragm_radius, x.diaphragm_thickness);
+        let failing =
+            |x: &DesignVector, plate: &PlateResponse| match problem.evaluate_with_plate(x, plate) {
+                Err(ModelError::InvalidParameter { name, .. }) => name,
+                other => panic!("{other:?}"),
+            };
+        // A plate that deflects beyond the cavity height: Eq. 29 fails in the stem …
+        let soft = PlateResponse {
+            mean_deflection_per_field: 1e3,
+            mean_deflection_per_pressure: 0.0,
+            ..plate
+        };
+        assert_eq!(failing(&x, &soft), "mean_deflection");
+        // … and is raised after the orifice's formulas, which the radius fails first;
+        let bad_radius = DesignVector {
+            orifice_radius: -1.0,
+            ..x
+        };
+        assert_eq!(failing(&bad_radius, &soft), "orifice_radius");
+        // the cavity volume, before either.
+        let bad_height = DesignVector {
+            cavity_height: -1.0,
+            ..bad_radius
+        };
+        assert_eq!(failing(&bad_height, &soft), "cavity_height");
+        // A stem completed at another radius is that design's full evaluation.
+        let stem = problem.stem(&bad_radius, &plate);
+        assert_eq!(
+            problem.evaluate_stem(&stem, x.orifice_radius),
+            problem.evaluate_with_plate(&x, &plate)
+        );
+        assert!(problem.evaluate_stem(&stem, x.orifice_radius).is_ok());
+    }
+}
