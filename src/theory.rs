@@ -202,6 +202,12 @@ pub fn auxiliary_equation_roots(
     let natural =
         orifice_oscillator_natural_frequency(air, orifice_radius, orifice_length, cavity_volume)?;
     let decay = viscous_decay_rate(air, orifice_radius)?;
+    auxiliary_roots(natural, decay)
+}
+
+/// Eq. 19's roots ([`auxiliary_equation_roots`]) from ω_n (Eq. 17) and λ = 3ν/R_o², for a
+/// caller that holds both already (the design evaluation of every grid point).
+pub(crate) fn auxiliary_roots(natural: f64, decay: f64) -> Result<[Complex; 2]> {
     let regime = HelmholtzRegime::from_damping_ratio(decay / natural)?;
     let root = |re, im| Complex { re, im };
     Ok(match regime {
@@ -232,9 +238,14 @@ pub fn puff_time_constant(
     orifice_length: f64,
     cavity_volume: f64,
 ) -> Result<Option<f64>> {
-    let [_, slow] = auxiliary_equation_roots(air, orifice_radius, orifice_length, cavity_volume)?;
+    let roots = auxiliary_equation_roots(air, orifice_radius, orifice_length, cavity_volume)?;
+    Ok(slow_root_time_constant(&roots))
+}
+
+/// Eq. 17's puff time constant ([`puff_time_constant`]) from Eq. 19's roots.
+pub(crate) fn slow_root_time_constant([_, slow]: &[Complex; 2]) -> Option<f64> {
     // The roots are purely imaginary exactly when the system is not oscillating.
-    Ok((slow.re == 0.0).then(|| 1.0 / slow.im))
+    (slow.re == 0.0).then(|| 1.0 / slow.im)
 }
 
 /// Eq. 20: the Helmholtz threshold radius R = (12ν²lV/(πkT))^(1/6), m. Helmholtz

@@ -213,12 +213,16 @@ fn halve(rgb: &[u8], w: usize, h: usize) -> Vec<u8> {
     for (out_row, band) in out.chunks_exact_mut(ow * 3).zip(bands) {
         let (upper, lower) = band.split_at(w * 3);
         for ((sum, &a), &b) in pair_sums.iter_mut().zip(upper).zip(lower) {
-            *sum = u16::from(a) + u16::from(b);
+            *sum = u16::from(a).wrapping_add(u16::from(b));
         }
+        // Wrapping adds: a sum of four bytes and 2 is at most 1022 and cannot wrap, but the
+        // compiler cannot see it, and the dev profile's overflow checks (a compare and a
+        // branch per add) were half this loop's time.
+        let mean = |a: u16, b: u16| (a.wrapping_add(b).wrapping_add(2) >> 2) as u8;
         for (pixel, s) in out_row.chunks_exact_mut(3).zip(pair_sums.chunks_exact(6)) {
-            pixel[0] = ((s[0] + s[3] + 2) >> 2) as u8;
-            pixel[1] = ((s[1] + s[4] + 2) >> 2) as u8;
-            pixel[2] = ((s[2] + s[5] + 2) >> 2) as u8;
+            pixel[0] = mean(s[0], s[3]);
+            pixel[1] = mean(s[1], s[4]);
+            pixel[2] = mean(s[2], s[5]);
         }
     }
     out

@@ -82,12 +82,16 @@ impl DesignProblem {
         };
         let (l, rd) = (x.orifice_length, x.diaphragm_radius);
         let volume = stem.volume.clone()?;
-        let zeta = theory::damping_ratio(&air, ro, l, volume)?;
-        let lambda = theory::viscous_decay_rate(&air, ro)?;
+        // ω_n and λ of Eq. 17 once: `damping_ratio` and `puff_time_constant` would each
+        // compute both again. The same functions and the same quotient ζ = λ/ω_n, so the
+        // same numbers and the same first error.
         let omega_n = theory::orifice_oscillator_natural_frequency(&air, ro, l, volume)?;
+        let lambda = theory::viscous_decay_rate(&air, ro)?;
+        let zeta = lambda / omega_n;
         let tau_qs = 2.0 * lambda / (omega_n * omega_n);
         let envelope = 1.0 / lambda;
-        let tau_slow = theory::puff_time_constant(&air, ro, l, volume)?.unwrap_or(envelope);
+        let roots = theory::auxiliary_roots(omega_n, lambda)?;
+        let tau_slow = theory::slow_root_time_constant(&roots).unwrap_or(envelope);
         let puff = match r.puff_time {
             PuffTimeModel::QuasiSteady => tau_qs.max(envelope),
             PuffTimeModel::SlowRoot => tau_slow,
