@@ -150,21 +150,45 @@ fn png_bytes(fig: &Figure, opts: &RenderOptions) -> Result<Vec<u8>, String> {
     };
     let (cw, ch) = (w * k, h * k);
     guarded(|| {
-        let mut buf = vec![0u8; cw as usize * ch as usize * 3];
-        {
-            let root = canvas::FastLines(BitMapBackend::with_buffer(&mut buf, (cw, ch)))
-                .into_drawing_area();
-            draw::draw_figure(
-                &root,
-                fig,
-                opts.font_scale * f64::from(k),
-                opts.title_height(fig) * k,
-                1.0,
-            )?;
-        }
-        let rgb = downsample(&buf, cw as usize, ch as usize, k as usize);
-        png::encode_rgb(w, h, &rgb).ok_or_else(|| format!("cannot encode a {w}×{h} image"))
+        with_canvas(cw as usize * ch as usize * 3, |buf| {
+            {
+                let root = canvas::FastLines(BitMapBackend::with_buffer(buf, (cw, ch)))
+                    .into_drawing_area();
+                draw::draw_figure(
+                    &root,
+                    fig,
+                    opts.font_scale * f64::from(k),
+                    opts.title_height(fig) * k,
+                    1.0,
+                )?;
+            }
+            let rgb = downsample(buf, cw as usize, ch as usize, k as usize);
+            png::encode_rgb(w, h, &rgb).ok_or_else(|| format!("cannot encode a {w}×{h} image"))
+        })
     })
+}
+
+/// Largest canvas a thread keeps for its next render, bytes: `reproduce`'s figures are
+/// 27–60 MB at 2×; a larger one (a big custom render) is freed after use.
+const KEPT_CANVAS_BYTES: usize = 64 << 20;
+
+thread_local! {
+    /// The canvas this thread last rendered on. A fresh buffer per figure paid a page fault
+    /// (the kernel zeroing the page) for every 4 KiB of it, ≈ 2 % of a `reproduce` run's
+    /// CPU; the next render on the thread reuses the mapped pages.
+    static CANVAS: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Runs `draw` on this thread's canvas, `len` bytes. Its contents are an earlier figure's
+/// pixels: `draw_figure` fills the whole canvas white before it draws.
+fn with_canvas<T>(len: usize, draw: impl FnOnce(&mut [u8]) -> T) -> T {
+    let mut buf = CANVAS.with(|c| std::mem::take(&mut *c.borrow_mut()));
+    buf.resize(len, 0);
+    let out = draw(&mut buf);
+    if buf.capacity() <= KEPT_CANVAS_BYTES {
+        CANVAS.with(|c| *c.borrow_mut() = buf);
+    }
+    out
 }
 
 /// Box-filters an RGB image by an integer factor (rounding half up). Row bands and pixel
@@ -289,7 +313,51 @@ pub fn render_svg(fig: &Figure, path: &Path) -> Result<(), OutputError> {
 
 #[cfg(test)]
 mod tests {
-    use super::downsample;
+    use super::{downsample, render_png_bytes};
+    use crate::figure::{Axis, Figure, Panel, Series};
+
+    fn figure(id: &str, panels: usize, slope: f64) -> Figure {
+        let panel = |i: usize| {
+            Panel::new(format!("panel {i}"), Axis::linear("x"), Axis::log("y")).with_series(
+                Series::line("a", (1..40).map(|j| [j as f64, (slope * j as f64).exp()])),
+            )
+        };
+        let mut fig = Figure::new(id, format!("{id}: {panels} panels"));
+        for i in 0..panels {
+            fig = fig.with_panel(panel(i));
+        }
+        fig
+    }
+
+    #[test]
+    fn a_reused_canvas_leaves_nothing_of_the_figure_before() {
+        // Drawn alone, each on a thread of its own (a fresh canvas) …
+        let alone = |fig: Figure| {
+            std::thread::spawn(move || render_png_bytes(&fig).expect("png"))
+                .join()
+                .expect("render thread")
+        };
+        let (big, small) = (figure("big", 4, 0.3), figure("small", 1, -0.1));
+        let (big_alone, small_alone) = (alone(big.clone()), alone(small.clone()));
+        // … and one after the other on one thread: a smaller canvas after a larger one
+        // (stale pixels beyond and within it), then the larger one again.
+        let (small_after, big_after) = std::thread::spawn(move || {
+            render_png_bytes(&big).expect("png");
+            let small_after = render_png_bytes(&small).expect("png");
+            (small_after, render_png_bytes(&big).expect("png"))
+        })
+        .join()
+        .expect("render thread");
+        assert!(
+            small_after == small_alone,
+            "the small figure after the big one differs"
+        );
+        assert!(
+            big_after == big_alone,
+            "the big figure after the small one differs"
+        );
+        assert!(small_alone != big_alone);
+    }
 
     /// The box filter by indices, as it was written first.
     fn downsample_by_indices(rgb: &[u8], w: usize, h: usize, k: usize) -> Vec<u8> {
