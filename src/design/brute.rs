@@ -250,7 +250,7 @@ fn zoomed(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiment::studies::design::requirements;
+    use crate::design::problem::flight_problem;
 
     /// The grid walked point by point with a full evaluation each, as it was written first.
     fn feasible_points_one_by_one(
@@ -271,14 +271,6 @@ mod tests {
                     .then_some((perf.velocity, y))
             })
             .collect()
-    }
-
-    fn flight_problem() -> DesignProblem {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("experiments")
-            .join("design_flight.toml");
-        let exp = crate::experiment::load(&path).expect("design_flight.toml");
-        DesignProblem::new(requirements(&exp).expect("requirements")).expect("problem")
     }
 
     #[test]

@@ -52,6 +52,7 @@
 mod constraints;
 mod corrections;
 mod evaluate;
+mod plate_cache;
 mod types;
 
 pub use corrections::{Corrections, LocalMonomial, TrustRegion};
@@ -75,6 +76,8 @@ pub struct DesignProblem {
     pub(super) relaxation: Option<(String, f64)>,
     /// The simulation's corrections (the sequential GP), if any.
     pub(super) corrections: Option<Corrections>,
+    /// Mode-1 critical damping of the plates [`device`](Self::device) met.
+    pub(crate) plates: plate_cache::CriticalDampingCache,
 }
 
 impl DesignProblem {
@@ -95,6 +98,7 @@ impl DesignProblem {
             constraints: vec![],
             relaxation: None,
             corrections: None,
+            plates: Default::default(),
         };
         p.constraints = p.build_constraints();
         p
@@ -278,9 +282,22 @@ impl DesignProblem {
         d.orifice.length = x.orifice_length;
         d.diaphragm.damping = 0.0;
         d.validate()?;
-        d.diaphragm.damping = r.damping_factor * d.critical_damping(r.diaphragm_nodes)?;
+        let critical = self.plates.critical_damping(&d, r.diaphragm_nodes)?;
+        d.diaphragm.damping = r.damping_factor * critical;
         Ok(d)
     }
+}
+
+/// The problem of `experiments/design_flight.toml`, for the unit tests.
+#[cfg(test)]
+pub(crate) fn flight_problem() -> DesignProblem {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("experiments")
+        .join("design_flight.toml");
+    let exp = crate::experiment::load(&path).expect("design_flight.toml");
+    let requirements =
+        crate::experiment::studies::design::requirements(&exp).expect("requirements");
+    DesignProblem::new(requirements).expect("problem")
 }
 
 /// A Maxwell-slip template may relax the Knudsen bound to first-order slip's validity,
