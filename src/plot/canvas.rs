@@ -6,20 +6,41 @@
 //! three draw calls). The mesh's grid and axis lines are such lines — two pixels wide on
 //! the 2× supersampled canvas, hundreds of them per figure, most along the whole plotting
 //! area — and they were ≈ 7 % of a `reproduce` run's CPU. An axis-aligned wide line is a
-//! rectangle, so [`FastLines`] fills exactly the pixels plotters' scan would fill, with the
-//! same blending, in a few rectangle fills. Every other call goes to the inner backend
-//! unchanged. The tests compare both backends on every short axis-aligned line of widths
-//! 1–5 at the figures' opacities, near and across the image border.
+//! rectangle, so [`FastLines`] writes exactly the pixels plotters' scan would write, with
+//! plotters' per-pixel blend, straight into the buffer. Every other call goes to a
+//! `BitMapBackend` on the same buffer, made for the call (it is a reference and a size).
+//! The tests compare both backends on every short axis-aligned line of widths 1–5, 9 and
+//! 12 at the figures' opacities, near and across the image border.
 
 use plotters::prelude::BitMapBackend;
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
 };
 
-/// `BitMapBackend` with axis-aligned wide lines filled as rectangles.
-pub(super) struct FastLines<'a>(pub(super) BitMapBackend<'a>);
+/// A `BitMapBackend`'s RGB buffer, with axis-aligned wide lines written directly.
+pub(super) struct FastLines<'a> {
+    buf: &'a mut [u8],
+    size: (u32, u32),
+}
 
-type Fallible<'a> = Result<(), DrawingErrorKind<<BitMapBackend<'a> as DrawingBackend>::ErrorType>>;
+type Fallible = Result<(), DrawingErrorKind<BitMapError>>;
+type BitMapError = <BitMapBackend<'static> as DrawingBackend>::ErrorType;
+
+impl<'a> FastLines<'a> {
+    /// The backend on `buf`, RGB rows of `size.0` pixels; `None` when `buf` is too short
+    /// (where `BitMapBackend::with_buffer` would panic).
+    pub(super) fn new(buf: &'a mut [u8], size: (u32, u32)) -> Option<Self> {
+        let len = (size.0 as usize)
+            .checked_mul(size.1 as usize)?
+            .checked_mul(3)?;
+        (buf.len() >= len).then_some(Self { buf, size })
+    }
+
+    /// plotters' own backend on the buffer, for everything but the shortcut.
+    fn bitmap(&mut self) -> BitMapBackend<'_> {
+        BitMapBackend::with_buffer(self.buf, self.size)
+    }
+}
 
 /// The pixels `[x0, x1) × [y0, y1)` that plotters fills for a wide axis-aligned line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -99,47 +120,97 @@ fn wide_line_cover(
     inside.then_some(cover)
 }
 
-/// Most columns one blended fill may span. plotters blends a run of more than eight pixels
-/// eight at a time with a formula that rounds differently from its per-pixel one (the
-/// run's tail and every one-pixel column): a column-wise cover is blended at most eight
-/// columns at a time, so that every pixel takes the per-pixel formula, as in plotters' scan.
+/// Longest row plotters blends pixel by pixel: `blend_rect_fast` blends a longer run eight
+/// pixels at a time with a formula that rounds differently. A cover filled row by row is
+/// written here only when its rows are this short (a wide line's rows are its width);
+/// columns are plotters' one-pixel runs, always per pixel.
 const PER_PIXEL_RUN: i32 = 8;
 
-/// Fills `cover` as plotters' scan does: opaque pixels set, translucent ones blended once.
-fn fill_cover<'a>(
-    inner: &mut BitMapBackend<'a>,
-    cover: Cover,
-    color: BackendColor,
-) -> Fallible<'a> {
-    if cover.columns && color.alpha < 1.0 {
-        for x in (cover.x0..cover.x1).step_by(PER_PIXEL_RUN as usize) {
-            let x_end = x.saturating_add(PER_PIXEL_RUN).min(cover.x1);
-            inner.draw_rect((x, cover.y0), (x_end, cover.y1), &color, true)?;
-        }
-        Ok(())
+/// plotters' per-pixel blend (`plotters_bitmap`'s `blend`): `a` is ⌊256·alpha⌋, and the
+/// step towards the new value is rounded towards the old one.
+fn blend(prev: &mut u8, new: u8, a: u64) {
+    if new > *prev {
+        *prev += (u64::from(new - *prev) * a / 256) as u8;
     } else {
-        // Rows are plotters' own row fills, stacked; opaque pixels are set either way.
-        inner.draw_rect((cover.x0, cover.y0), (cover.x1, cover.y1), &color, true)
+        *prev -= (u64::from(*prev - new) * a / 256) as u8;
     }
 }
 
-impl<'a> DrawingBackend for FastLines<'a> {
-    type ErrorType = <BitMapBackend<'a> as DrawingBackend>::ErrorType;
+/// Writes `cover` as plotters' scan does: opaque pixels set, translucent ones blended once
+/// per pixel. `false` (nothing written) for a row-wise translucent cover with rows longer
+/// than [`PER_PIXEL_RUN`].
+fn fill_cover(buf: &mut [u8], width: u32, cover: Cover, color: BackendColor) -> bool {
+    let per_pixel = cover.columns || cover.x1 - cover.x0 <= PER_PIXEL_RUN;
+    if color.alpha < 1.0 && !per_pixel {
+        return false;
+    }
+    let (r, g, b) = color.rgb;
+    let row_len = width as usize * 3;
+    let (x0, x1) = (cover.x0 as usize * 3, cover.x1 as usize * 3);
+    let rows = (cover.y0 as usize..cover.y1 as usize)
+        .map(|y| y * row_len)
+        .map(|start| start + x0..start + x1);
+    if color.alpha >= 1.0 {
+        for row in rows {
+            for pixel in buf[row].chunks_exact_mut(3) {
+                pixel.copy_from_slice(&[r, g, b]);
+            }
+        }
+        return true;
+    }
+    // blend_rect_fast's weight; the cover's alpha is in (0, 1).
+    let a = (256.0 * color.alpha.clamp(0.0, 1.0)).floor() as u64;
+    let pixels = (cover.x1 - cover.x0) as usize * (cover.y1 - cover.y0) as usize;
+    if pixels < LOOKUP_MIN_PIXELS {
+        for row in rows {
+            for pixel in buf[row].chunks_exact_mut(3) {
+                blend(&mut pixel[0], r, a);
+                blend(&mut pixel[1], g, a);
+                blend(&mut pixel[2], b, a);
+            }
+        }
+        return true;
+    }
+    // At one colour and weight the blend is a map of the old byte: three tables of it.
+    let table = |new: u8| -> [u8; 256] {
+        std::array::from_fn(|old| {
+            let mut byte = old as u8;
+            blend(&mut byte, new, a);
+            byte
+        })
+    };
+    let (tr, tg, tb) = (table(r), table(g), table(b));
+    for row in rows {
+        for pixel in buf[row].chunks_exact_mut(3) {
+            pixel[0] = tr[usize::from(pixel[0])];
+            pixel[1] = tg[usize::from(pixel[1])];
+            pixel[2] = tb[usize::from(pixel[2])];
+        }
+    }
+    true
+}
+
+/// Smallest translucent cover blended through lookup tables (768 blends to build them): a
+/// grid line is thousands of pixels, a tick mark a few dozen.
+const LOOKUP_MIN_PIXELS: usize = 256;
+
+impl DrawingBackend for FastLines<'_> {
+    type ErrorType = BitMapError;
 
     fn get_size(&self) -> (u32, u32) {
-        self.0.get_size()
+        self.size
     }
 
-    fn ensure_prepared(&mut self) -> Fallible<'a> {
-        self.0.ensure_prepared()
+    fn ensure_prepared(&mut self) -> Fallible {
+        self.bitmap().ensure_prepared()
     }
 
-    fn present(&mut self) -> Fallible<'a> {
-        self.0.present()
+    fn present(&mut self) -> Fallible {
+        self.bitmap().present()
     }
 
-    fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Fallible<'a> {
-        self.0.draw_pixel(point, color)
+    fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Fallible {
+        self.bitmap().draw_pixel(point, color)
     }
 
     fn draw_line<S: BackendStyle>(
@@ -147,16 +218,18 @@ impl<'a> DrawingBackend for FastLines<'a> {
         from: BackendCoord,
         to: BackendCoord,
         style: &S,
-    ) -> Fallible<'a> {
+    ) -> Fallible {
         let color = style.color();
         // Translucent or opaque, not invisible (plotters draws nothing) nor out of range.
         if color.alpha > 0.0 && color.alpha <= 1.0 {
-            let cover = wide_line_cover(from, to, style.stroke_width(), self.0.get_size());
-            if let Some(cover) = cover {
-                return fill_cover(&mut self.0, cover, color);
+            let cover = wide_line_cover(from, to, style.stroke_width(), self.size);
+            if let Some(cover) = cover
+                && fill_cover(self.buf, self.size.0, cover, color)
+            {
+                return Ok(());
             }
         }
-        self.0.draw_line(from, to, style)
+        self.bitmap().draw_line(from, to, style)
     }
 
     fn draw_rect<S: BackendStyle>(
@@ -165,16 +238,17 @@ impl<'a> DrawingBackend for FastLines<'a> {
         bottom_right: BackendCoord,
         style: &S,
         fill: bool,
-    ) -> Fallible<'a> {
-        self.0.draw_rect(upper_left, bottom_right, style, fill)
+    ) -> Fallible {
+        self.bitmap()
+            .draw_rect(upper_left, bottom_right, style, fill)
     }
 
     fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
         &mut self,
         path: I,
         style: &S,
-    ) -> Fallible<'a> {
-        self.0.draw_path(path, style)
+    ) -> Fallible {
+        self.bitmap().draw_path(path, style)
     }
 
     fn draw_circle<S: BackendStyle>(
@@ -183,16 +257,16 @@ impl<'a> DrawingBackend for FastLines<'a> {
         radius: u32,
         style: &S,
         fill: bool,
-    ) -> Fallible<'a> {
-        self.0.draw_circle(center, radius, style, fill)
+    ) -> Fallible {
+        self.bitmap().draw_circle(center, radius, style, fill)
     }
 
     fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
         &mut self,
         vert: I,
         style: &S,
-    ) -> Fallible<'a> {
-        self.0.fill_polygon(vert, style)
+    ) -> Fallible {
+        self.bitmap().fill_polygon(vert, style)
     }
 
     fn draw_text<TStyle: BackendTextStyle>(
@@ -200,20 +274,14 @@ impl<'a> DrawingBackend for FastLines<'a> {
         text: &str,
         style: &TStyle,
         pos: BackendCoord,
-    ) -> Fallible<'a> {
-        self.0.draw_text(text, style, pos)
+    ) -> Fallible {
+        self.bitmap().draw_text(text, style, pos)
     }
 
-    fn estimate_text_size<TStyle: BackendTextStyle>(
-        &self,
-        text: &str,
-        style: &TStyle,
-    ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
-        self.0.estimate_text_size(text, style)
-    }
+    // estimate_text_size: the trait's default (the font's layout), as BitMapBackend's.
 
-    fn blit_bitmap(&mut self, pos: BackendCoord, size: (u32, u32), src: &[u8]) -> Fallible<'a> {
-        self.0.blit_bitmap(pos, size, src)
+    fn blit_bitmap(&mut self, pos: BackendCoord, size: (u32, u32), src: &[u8]) -> Fallible {
+        self.bitmap().blit_bitmap(pos, size, src)
     }
 }
 
@@ -226,22 +294,36 @@ mod tests {
 
     /// A canvas of varied bytes, so that a pixel blended twice, or with the other rounding,
     /// differs from one blended once.
-    fn canvas() -> Vec<u8> {
-        (0..SIZE.0 * SIZE.1 * 3)
+    fn canvas(size: (u32, u32)) -> Vec<u8> {
+        (0..size.0 * size.1 * 3)
             .map(|i| (i * 89 % 253) as u8)
             .collect()
     }
 
     fn drawn(fast: bool, from: BackendCoord, to: BackendCoord, width: u32, alpha: f64) -> Vec<u8> {
+        drawn_on(SIZE, fast, from, to, width, alpha)
+    }
+
+    fn drawn_on(
+        size: (u32, u32),
+        fast: bool,
+        from: BackendCoord,
+        to: BackendCoord,
+        width: u32,
+        alpha: f64,
+    ) -> Vec<u8> {
         let style = Color::stroke_width(&RGBColor(30, 200, 90).mix(alpha), width);
-        let mut buf = canvas();
+        let mut buf = canvas(size);
         {
-            let backend = BitMapBackend::with_buffer(&mut buf, SIZE);
             if fast {
-                FastLines(backend).draw_line(from, to, &style).unwrap();
+                FastLines::new(&mut buf, size)
+                    .unwrap()
+                    .draw_line(from, to, &style)
+                    .unwrap();
             } else {
-                let mut backend = backend;
-                backend.draw_line(from, to, &style).unwrap();
+                BitMapBackend::with_buffer(&mut buf, size)
+                    .draw_line(from, to, &style)
+                    .unwrap();
             }
         }
         buf
@@ -254,7 +336,7 @@ mod tests {
         let alphas = [0.04, 0.16, 0.45, 0.6, 0.999, 1.0, 0.0];
         let starts = [0, 1, 2, 5, 11, 19, 22, 23];
         let mut shortcuts = 0;
-        for width in 1..=5 {
+        for width in [1, 2, 3, 4, 5, 9, 12] {
             for alpha in alphas {
                 for &x in &starts {
                     for &y in &starts[..7] {
@@ -276,6 +358,29 @@ mod tests {
         }
         // The comparison covered the shortcut, not only the fall-back to plotters.
         assert!(shortcuts > 10_000, "{shortcuts} lines took the shortcut");
+    }
+
+    #[test]
+    fn long_lines_blended_through_tables_match_plotters() {
+        let size = (300, 260);
+        for width in [2, 3] {
+            for alpha in [0.04, 0.16, 0.45, 0.6] {
+                for (from, to) in [
+                    ((5, 9), (290, 9)),
+                    ((280, 30), (7, 30)),
+                    ((40, 3), (40, 250)),
+                ] {
+                    let cover = wide_line_cover(from, to, width, size).expect("a cover");
+                    let pixels = (cover.x1 - cover.x0) * (cover.y1 - cover.y0);
+                    assert!(pixels as usize >= LOOKUP_MIN_PIXELS);
+                    assert_eq!(
+                        drawn_on(size, true, from, to, width, alpha),
+                        drawn_on(size, false, from, to, width, alpha),
+                        "{from:?} → {to:?}, width {width}, alpha {alpha}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -26,7 +26,7 @@ pub use png::PNG_SIGNATURE;
 
 use crate::figure::Figure;
 use crate::output::{OutputError, write_atomic};
-use plotters::prelude::{BitMapBackend, IntoDrawingArea, SVGBackend};
+use plotters::prelude::{IntoDrawingArea, SVGBackend};
 use plotters::style::FontStyle;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -152,7 +152,8 @@ fn png_bytes(fig: &Figure, opts: &RenderOptions) -> Result<Vec<u8>, String> {
     guarded(|| {
         with_canvas(cw as usize * ch as usize * 3, |buf| {
             {
-                let root = canvas::FastLines(BitMapBackend::with_buffer(buf, (cw, ch)))
+                let root = canvas::FastLines::new(buf, (cw, ch))
+                    .ok_or_else(|| format!("no {cw}×{ch} canvas"))?
                     .into_drawing_area();
                 draw::draw_figure(
                     &root,
