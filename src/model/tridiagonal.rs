@@ -197,7 +197,7 @@ impl Twisted {
     fn factor<const ADJOINT: bool, const RUN: usize>(
         &mut self,
         x: &mut [Lanes],
-        rows: impl Iterator<Item = PairRows>,
+        mut rows: impl Iterator<Item = PairRows>,
         middle: MiddleRow,
     ) -> (f64, f64) {
         let factors = &mut self.factors[..self.layout.pairs];
@@ -206,15 +206,15 @@ impl Twisted {
         // θ_p/θ_{p−1} of the continuant θ_p = d̃_p·θ_{p−1} − c_p·θ_{p−2}, whose serial
         // chain is a multiply and a subtract; the division that gives 1/d_p hangs off it
         // instead of sitting in it, as in the continued fraction d_p = d̃_p − c_p/d_{p−1}.
-        // Every `CONTINUANT_RUN` pairs θ restarts from (1, 1/d_p), so that it cannot
-        // overflow, at the price of one division in the chain per run. The elimination's
+        // Every `RUN` pairs ([`CONTINUANT_RUN`]; 1 gives the continued fraction itself) θ
+        // restarts from (1, 1/d_p), so that it cannot overflow, at the price of one
+        // division in the chain per run. The elimination's
         // chain (one multiply-subtract) and the adjoint's (the same, a pair behind) run
         // beside it.
         let one = Lanes::splat(1.0);
         let (mut theta, mut theta_prev) = (one, Lanes::default());
         let (mut ahead, mut x_prev) = (Lanes::default(), Lanes::default());
         let mut y = Lanes::default();
-        let mut rows = rows;
         let mut q = Lanes::default();
         for (factors, x) in factors.chunks_mut(RUN).zip(x.chunks_mut(RUN)) {
             for ((f, x), r) in factors.iter_mut().zip(x.iter_mut()).zip(&mut rows) {
