@@ -63,16 +63,21 @@ impl PentaLayout {
         Lanes::new(natural[self.middle], natural[self.middle + 1])
     }
 
-    /// The natural-order vector of values in pair layout and middle rows.
-    pub fn natural(&self, pairs: &[Lanes], middle: Lanes) -> Vec<f64> {
+    /// The natural-order vector of values in pair layout (pair 0 first) and middle rows.
+    pub fn natural(&self, pairs: impl IntoIterator<Item = Lanes>, middle: Lanes) -> Vec<f64> {
         let mut x = vec![0.0; self.rows];
         self.natural_into(pairs, middle, &mut x);
         x
     }
 
     /// [`Self::natural`] into `x` (length `rows`), without allocating.
-    pub fn natural_into(&self, pairs: &[Lanes], middle: Lanes, x: &mut [f64]) {
-        for (p, v) in pairs.iter().enumerate() {
+    pub fn natural_into(
+        &self,
+        pairs: impl IntoIterator<Item = Lanes>,
+        middle: Lanes,
+        x: &mut [f64],
+    ) {
+        for (p, v) in pairs.into_iter().enumerate() {
             let (top, bottom) = self.rows_of(p);
             if let Some(j) = top {
                 x[j] = v.top();
@@ -187,63 +192,130 @@ impl TwistedPenta {
     /// Solves A·x = b in place: `x` (length P) holds the pairs' right-hand sides on entry
     /// and their solution on exit; `middle` holds the middle rows' right-hand sides and
     /// gets their solution [x_k, x_{k+1}].
-    #[inline(always)]
     pub fn solve_in_place(&self, x: &mut [Lanes], middle: &mut [f64; 2]) {
+        // No per-pair state: a vector of `()` does not allocate.
+        let mut none = vec![(); self.factors.len()];
+        let ends = self.forward_with(x, &mut none, |b, _| b);
+        self.backward_with(x, middle, ends, &none, |value, _| value);
+    }
+
+    /// The forward substitution of a solve with the pairs' right-hand
+    /// sides formed by `rhs` as it reaches them, so that a caller's right-hand side costs no
+    /// pass of its own: `rhs` gets the value `x` held for the pair on entry and the pair's
+    /// entry of `states` (at least P of them), which it may update. `x` (length P) gets the
+    /// eliminated values; the returned last two of them go to [`Self::backward_with`]. The
+    /// same arithmetic as [`Self::solve_in_place`], bit for bit.
+    ///
+    /// Unrolled by two pairs, so that the recurrence's two carried values trade places by
+    /// renaming instead of two register copies a pair, with half the loop overhead.
+    #[inline(always)]
+    pub fn forward_with<S>(
+        &self,
+        x: &mut [Lanes],
+        states: &mut [S],
+        mut rhs: impl FnMut(Lanes, &mut S) -> Lanes,
+    ) -> ForwardEnds {
+        let factors = &self.factors[..];
+        let n = factors.len();
+        let (x, states) = (&mut x[..n], &mut states[..n]);
+        let (f2, f_rest) = factors.as_chunks::<2>();
+        let (x2, x_rest) = x.as_chunks_mut::<2>();
+        let (s2, s_rest) = states.as_chunks_mut::<2>();
+        // y_p = b_p − F2_p y_{p−2} − F1_p y_{p−1}, the newer term subtracted last so that
+        // the older one does not wait for it.
+        let (mut older, mut newer) = (Lanes::default(), Lanes::default());
+        for ((f, x), s) in f2.iter().zip(x2.iter_mut()).zip(s2.iter_mut()) {
+            let [s0, s1] = s;
+            let first = (rhs(x[0], s0) - f[0].forward2 * older) - f[0].forward1 * newer;
+            let second = (rhs(x[1], s1) - f[1].forward2 * newer) - f[1].forward1 * first;
+            *x = [first, second];
+            (older, newer) = (first, second);
+        }
+        for ((f, x), s) in f_rest.iter().zip(x_rest.iter_mut()).zip(s_rest.iter_mut()) {
+            let value = (rhs(*x, s) - f.forward2 * older) - f.forward1 * newer;
+            *x = value;
+            (older, newer) = (newer, value);
+        }
+        ForwardEnds { older, newer }
+    }
+
+    /// The middle pair and the backward substitution after [`Self::forward_with`]: `middle`
+    /// holds the middle rows' right-hand sides and gets their solution [x_k, x_{k+1}]; `x`
+    /// gets `store(solution, state)` of each pair (its entry of `states`), the solution
+    /// itself staying in the recurrence. Unrolled by two pairs like the forward pass.
+    #[inline(always)]
+    pub fn backward_with<S>(
+        &self,
+        x: &mut [Lanes],
+        middle: &mut [f64; 2],
+        ends: ForwardEnds,
+        states: &[S],
+        store: impl Fn(Lanes, &S) -> Lanes,
+    ) {
+        let factors = &self.factors[..];
+        let n = factors.len();
+        let (x, states) = (&mut x[..n], &states[..n]);
+        let (mut next, mut after) = self.solve_middle(middle, ends);
+        let (f2, f_rest) = factors.as_chunks::<2>();
+        let (x2, x_rest) = x.as_chunks_mut::<2>();
+        let (s2, s_rest) = states.as_chunks::<2>();
+        // The odd pair (if any) is the one next to the middle: first on the way out.
+        for ((f, x), s) in f_rest.iter().zip(x_rest.iter_mut()).zip(s_rest) {
+            let value = (*x * f.inv_pivot - f.back2 * after) - f.back1 * next;
+            *x = store(value, s);
+            (after, next) = (next, value);
+        }
+        for ((f, x), s) in f2.iter().zip(x2.iter_mut()).zip(s2).rev() {
+            let second = (x[1] * f[1].inv_pivot - f[1].back2 * after) - f[1].back1 * next;
+            let first = (x[0] * f[0].inv_pivot - f[0].back2 * next) - f[0].back1 * second;
+            *x = [store(first, &s[0]), store(second, &s[1])];
+            (after, next) = (second, first);
+        }
+    }
+
+    /// The middle pair after the forward substitution: `middle` holds the middle rows'
+    /// right-hand sides and gets their solution; returns the values the backward
+    /// substitution starts from (the next row and the one after, per lane).
+    #[inline(always)]
+    fn solve_middle(&self, middle: &mut [f64; 2], ends: ForwardEnds) -> (Lanes, Lanes) {
+        let [c0, c1, c2, c3] = self.middle_forward;
+        let ForwardEnds { older, newer } = ends;
+        let b_k = middle[0] - (c0 * newer).sum() - (c1 * older).sum();
+        let b_k1 = middle[1] - (c2 * newer).sum() - (c3 * older).sum();
+        let [i00, i01, i10, i11] = self.middle_inverse;
+        let (x_k, x_k1) = (i00 * b_k + i01 * b_k1, i10 * b_k + i11 * b_k1);
+        *middle = [x_k, x_k1];
+        // Outwards: the top lane's next rows are k, k+1, the bottom lane's k+1, k.
+        (Lanes::new(x_k, x_k1), Lanes::new(x_k1, x_k))
+    }
+
+    /// [`Self::solve_in_place`] as plain (not unrolled) loops: the algorithm the unrolled
+    /// passes replaced, kept as the tests' oracle.
+    #[cfg(test)]
+    pub(crate) fn solve_in_place_plain(&self, x: &mut [Lanes], middle: &mut [f64; 2]) {
         let factors = &self.factors[..];
         let x = &mut x[..factors.len()];
-        // Forward: y_p = b_p − F2_p y_{p−2} − F1_p y_{p−1}, the newer term subtracted last
-        // so that the older one does not wait for it.
         let (mut older, mut newer) = (Lanes::default(), Lanes::default());
         for (f, x) in factors.iter().zip(x.iter_mut()) {
             let value = (*x - f.forward2 * older) - f.forward1 * newer;
             *x = value;
             (older, newer) = (newer, value);
         }
-        self.finish(x, middle, older, newer);
-    }
-
-    /// [`Self::solve_in_place`] with the pairs' right-hand sides taken from `rhs` (pair 0
-    /// first, at least P of them) as the forward substitution reaches them, so that a
-    /// caller's right-hand side is formed inside the loop instead of in a pass of its own;
-    /// `x` (length P) gets the solution. The same arithmetic, bit for bit.
-    #[inline(always)]
-    pub fn solve_from(
-        &self,
-        x: &mut [Lanes],
-        rhs: impl Iterator<Item = Lanes>,
-        middle: &mut [f64; 2],
-    ) {
-        let factors = &self.factors[..];
-        let x = &mut x[..factors.len()];
-        let (mut older, mut newer) = (Lanes::default(), Lanes::default());
-        for ((f, x), b) in factors.iter().zip(x.iter_mut()).zip(rhs) {
-            let value = (b - f.forward2 * older) - f.forward1 * newer;
-            *x = value;
-            (older, newer) = (newer, value);
-        }
-        self.finish(x, middle, older, newer);
-    }
-
-    /// The middle pair and the backward substitution, after a forward pass that left the
-    /// last two pairs' values in `older` and `newer`.
-    #[inline(always)]
-    fn finish(&self, x: &mut [Lanes], middle: &mut [f64; 2], older: Lanes, newer: Lanes) {
-        let factors = &self.factors[..];
-        let x = &mut x[..factors.len()];
-        let [c0, c1, c2, c3] = self.middle_forward;
-        let b_k = middle[0] - (c0 * newer).sum() - (c1 * older).sum();
-        let b_k1 = middle[1] - (c2 * newer).sum() - (c3 * older).sum();
-        let [i00, i01, i10, i11] = self.middle_inverse;
-        let (x_k, x_k1) = (i00 * b_k + i01 * b_k1, i10 * b_k + i11 * b_k1);
-        *middle = [x_k, x_k1];
-        // Backward, outwards: the top lane's next rows are k, k+1, the bottom lane's k+1, k.
-        let (mut next, mut after) = (Lanes::new(x_k, x_k1), Lanes::new(x_k1, x_k));
+        let (mut next, mut after) = self.solve_middle(middle, ForwardEnds { older, newer });
         for (f, x) in factors.iter().zip(x.iter_mut()).rev() {
             let value = (*x * f.inv_pivot - f.back2 * after) - f.back1 * next;
             *x = value;
             (after, next) = (next, value);
         }
     }
+}
+
+/// The last two eliminated pairs of a forward substitution ([`TwistedPenta::forward_with`]),
+/// on which the middle rows depend.
+#[derive(Debug, Clone, Copy)]
+pub struct ForwardEnds {
+    older: Lanes,
+    newer: Lanes,
 }
 
 /// The matrix with rows and columns in reverse order, JAJ.
@@ -287,18 +359,32 @@ mod tests {
             let layout = t.layout();
             let mut pairs = layout.pairs_of(&b);
             let mut middle = layout.middle_of(&b).to_array();
+            // The right-hand side formed from a state as the forward pass reaches it, the
+            // stored values offset by the state: the same solve bit for bit.
             let mut from = vec![Lanes::default(); pairs.len()];
+            let mut states = pairs.clone();
             let mut middle_from = middle;
-            t.solve_from(&mut from, pairs.clone().into_iter(), &mut middle_from);
+            let ends = t.forward_with(&mut from, &mut states, |_, b| {
+                let rhs = *b;
+                *b = rhs + Lanes::splat(1.0);
+                rhs
+            });
+            t.backward_with(&mut from, &mut middle_from, ends, &states, |x, s| x - *s);
+            let (mut plain, mut middle_plain) = (pairs.clone(), middle);
+            t.solve_in_place_plain(&mut plain, &mut middle_plain);
             t.solve_in_place(&mut pairs, &mut middle);
-            assert_eq!(from, pairs, "n = {n}: solve_from is solve_in_place");
+            assert_eq!(plain, pairs, "n = {n}: the unrolled solve is the plain one");
+            assert_eq!(middle_plain, middle, "n = {n}");
+            for ((f, p), s) in from.iter().zip(&pairs).zip(&states) {
+                assert_eq!(*f, *p - *s, "n = {n}: forward_with/backward_with");
+            }
             assert_eq!(middle_from, middle, "n = {n}");
             for (p, v) in pairs.iter().enumerate() {
                 if layout.rows_of(p).0.is_none() {
                     assert_eq!(v.top(), 0.0, "padding stays zero");
                 }
             }
-            let x = layout.natural(&pairs, Lanes::from(middle));
+            let x = layout.natural(pairs.iter().copied(), Lanes::from(middle));
             for i in 0..n {
                 assert!(
                     (x[i] - reference[i]).abs() < 1e-14,

@@ -12,14 +12,23 @@
 //! loop of a step is two-wide, with no gathers; [`PlateStepper::deflection`] returns the
 //! natural order.
 
+//! The committed step is applied lazily: [`PlateStepper::commit`] records the step's loads
+//! and the next [`PlateStepper::begin_step`] advances each pair's state as its forward
+//! substitution reaches it, one pass over the state instead of two. The accessors see the
+//! committed state either way (the same arithmetic on the fly while a commit is pending).
+
 use super::Plate;
 use crate::error::{Result, require_positive};
 use crate::model::lanes::Lanes;
 use crate::model::twisted_penta::TwistedPenta;
 
-/// Per-node constants of a step, for a pair of nodes (zero for a padding row).
+#[cfg(test)]
+mod reference;
+
+/// Per-node constants of a step and the state, for a pair of nodes (zero for a padding
+/// row). The state is the committed one, or the one before it while a commit is pending.
 #[derive(Debug, Clone, Copy, Default)]
-struct NodePair {
+struct PairNode {
     /// 2·(2M/Δt² + C/Δt): with A the CN matrix, the right-hand matrix is this minus A.
     twice_diag: Lanes,
     /// 2M/Δt.
@@ -29,6 +38,39 @@ struct NodePair {
     /// Responses of w^{n+1} to a unit step-mean pressure and voltage.
     pressure_response: Lanes,
     voltage_response: Lanes,
+    /// Deflection and velocity.
+    w: Lanes,
+    v: Lanes,
+}
+
+/// The step-mean net pressure (Pa) and voltage (V) of a committed step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Loads {
+    pressure: f64,
+    voltage: f64,
+}
+
+impl PairNode {
+    /// The state at the end of a step with unloaded response `free` under `loads`
+    /// (trapezoidal rule for ẇ = v), `two_over_dt` = 2/Δt.
+    #[inline(always)]
+    fn advanced(&self, free: Lanes, loads: Loads, two_over_dt: f64) -> (Lanes, Lanes) {
+        let w =
+            free + loads.pressure * self.pressure_response + loads.voltage * self.voltage_response;
+        (w, two_over_dt * (w - self.w) - self.v)
+    }
+
+    /// [`Self::advanced`], stored.
+    #[inline(always)]
+    fn advance(&mut self, free: Lanes, loads: Loads, two_over_dt: f64) {
+        (self.w, self.v) = self.advanced(free, loads, two_over_dt);
+    }
+
+    /// The pair's right-hand side (2D₀)wⁿ + (2M/Δt)vⁿ (see [`PlateStepper::begin_step`]).
+    #[inline(always)]
+    fn rhs(&self) -> Lanes {
+        self.twice_diag * self.w + self.two_m_over_dt * self.v
+    }
 }
 
 /// Crank–Nicolson time integration of the plate (see the module documentation).
@@ -38,23 +80,23 @@ pub struct PlateStepper {
     dt: f64,
     two_over_dt: f64,
     solver: TwistedPenta,
-    /// The constants of the pairs and of the two middle nodes.
-    pairs: Vec<NodePair>,
-    middle: NodePair,
+    /// The constants and state of the pairs and of the two middle nodes.
+    nodes: Vec<PairNode>,
+    middle: PairNode,
     pressure_volume: f64,
     voltage_volume: f64,
-    /// Committed deflection and velocity at the free nodes, by pairs and middle nodes.
-    w: Vec<Lanes>,
-    v: Vec<Lanes>,
-    w_middle: Lanes,
-    v_middle: Lanes,
     /// The unloaded part of w^{n+1} (see [`Self::begin_step`]).
     free: Vec<Lanes>,
     free_middle: Lanes,
     free_volume: f64,
+    /// The loads of a committed step not yet applied to the nodes' state.
+    pending: Option<Loads>,
     /// ∫w dA and ∫ẇ dA of the committed state, kept in O(1) per step.
     volume: f64,
     volume_rate: f64,
+    /// Step with the eager algorithm this one replaced (`reference`), for the tests.
+    #[cfg(test)]
+    reference: bool,
 }
 
 impl PlateStepper {
@@ -86,41 +128,34 @@ impl PlateStepper {
         ];
         let split = |x: &Vec<f64>| (layout.pairs_of(x), layout.middle_of(x));
         let [d2, m2, area, zp, zv] = columns.map(split);
-        let pairs = (0..layout.pairs)
-            .map(|p| NodePair {
-                twice_diag: d2.0[p],
-                two_m_over_dt: m2.0[p],
-                area: area.0[p],
-                pressure_response: zp.0[p],
-                voltage_response: zv.0[p],
-            })
-            .collect();
-        let middle = NodePair {
-            twice_diag: d2.1,
-            two_m_over_dt: m2.1,
-            area: area.1,
-            pressure_response: zp.1,
-            voltage_response: zv.1,
+        let node = |d2: Lanes, m2: Lanes, area: Lanes, zp: Lanes, zv: Lanes| PairNode {
+            twice_diag: d2,
+            two_m_over_dt: m2,
+            area,
+            pressure_response: zp,
+            voltage_response: zv,
+            ..PairNode::default()
         };
-        let zero = vec![Lanes::default(); layout.pairs];
+        let nodes = (0..layout.pairs)
+            .map(|p| node(d2.0[p], m2.0[p], area.0[p], zp.0[p], zv.0[p]))
+            .collect();
         Ok(PlateStepper {
             plate,
             dt,
             two_over_dt: 2.0 / dt,
-            pairs,
-            middle,
+            nodes,
+            middle: node(d2.1, m2.1, area.1, zp.1, zv.1),
             pressure_volume,
             voltage_volume,
-            w: zero.clone(),
-            v: zero.clone(),
-            w_middle: Lanes::default(),
-            v_middle: Lanes::default(),
-            free: zero,
+            free: vec![Lanes::default(); layout.pairs],
             free_middle: Lanes::default(),
             free_volume: 0.0,
+            pending: None,
             volume: 0.0,
             volume_rate: 0.0,
             solver,
+            #[cfg(test)]
+            reference: reference::requested(),
         })
     }
 
@@ -134,38 +169,63 @@ impl PlateStepper {
         self.dt
     }
 
+    /// The committed deflection and velocity of the pairs and of the middle nodes.
+    fn committed(&self) -> (impl Iterator<Item = (Lanes, Lanes)> + '_, (Lanes, Lanes)) {
+        let (pending, two_over_dt) = (self.pending, self.two_over_dt);
+        let state = move |node: &PairNode, free: Lanes| match pending {
+            Some(loads) => node.advanced(free, loads, two_over_dt),
+            None => (node.w, node.v),
+        };
+        let pairs = self.nodes.iter().zip(&self.free);
+        (
+            pairs.map(move |(node, &free)| state(node, free)),
+            state(&self.middle, self.free_middle),
+        )
+    }
+
     /// Committed deflection at the free nodes (natural order, centre first), m.
     pub fn deflection(&self) -> Vec<f64> {
-        self.solver.layout().natural(&self.w, self.w_middle)
+        let (pairs, (w_middle, _)) = self.committed();
+        self.solver
+            .layout()
+            .natural(pairs.map(|(w, _)| w), w_middle)
     }
 
     /// Committed velocity at the free nodes (natural order, centre first), m/s.
     pub fn velocity(&self) -> Vec<f64> {
-        self.solver.layout().natural(&self.v, self.v_middle)
+        let (pairs, (_, v_middle)) = self.committed();
+        self.solver
+            .layout()
+            .natural(pairs.map(|(_, v)| v), v_middle)
     }
 
     /// [`Self::deflection`] written into `out` (length [`Plate::n_free`]), without
     /// allocating: for observers that read the state every step.
     pub fn deflection_into(&self, out: &mut [f64]) {
-        self.solver
-            .layout()
-            .natural_into(&self.w, self.w_middle, out);
+        let (pairs, (w_middle, _)) = self.committed();
+        let layout = self.solver.layout();
+        layout.natural_into(pairs.map(|(w, _)| w), w_middle, out);
     }
 
     /// [`Self::velocity`] written into `out` (length [`Plate::n_free`]), without
     /// allocating.
     pub fn velocity_into(&self, out: &mut [f64]) {
-        self.solver
-            .layout()
-            .natural_into(&self.v, self.v_middle, out);
+        let (pairs, (_, v_middle)) = self.committed();
+        let layout = self.solver.layout();
+        layout.natural_into(pairs.map(|(_, v)| v), v_middle, out);
     }
 
     /// Committed deflection of the centre node, m (O(1)).
     pub fn centre_deflection(&self) -> f64 {
         let layout = self.solver.layout();
-        match self.w.get(layout.top_offset) {
-            Some(pair) if layout.middle > 0 => pair.top(),
-            _ => self.w_middle.top(),
+        let p = layout.top_offset;
+        let (node, free) = match (self.nodes.get(p), self.free.get(p)) {
+            (Some(node), Some(&free)) if layout.middle > 0 => (node, free),
+            _ => (&self.middle, self.free_middle),
+        };
+        match self.pending {
+            Some(loads) => node.advanced(free, loads, self.two_over_dt).0.top(),
+            None => node.w.top(),
         }
     }
 
@@ -182,8 +242,12 @@ impl PlateStepper {
     /// Sets the state (e.g. a static deflection to start from).
     pub fn set_state(&mut self, w: &[f64], v: &[f64]) {
         let layout = self.solver.layout();
-        (self.w, self.w_middle) = (layout.pairs_of(w), layout.middle_of(w));
-        (self.v, self.v_middle) = (layout.pairs_of(v), layout.middle_of(v));
+        let (w_pairs, v_pairs) = (layout.pairs_of(w), layout.pairs_of(v));
+        for ((node, w), v) in self.nodes.iter_mut().zip(w_pairs).zip(v_pairs) {
+            (node.w, node.v) = (w, v);
+        }
+        (self.middle.w, self.middle.v) = (layout.middle_of(w), layout.middle_of(v));
+        self.pending = None;
         self.volume = self.plate.swept_volume(w);
         self.volume_rate = self.plate.swept_volume(v);
     }
@@ -192,25 +256,37 @@ impl PlateStepper {
     /// [`Self::trial_swept_volume`] and [`Self::commit`].
     ///
     /// (2D₀ − A)wⁿ + (2M/Δt)vⁿ solved with A gives A⁻¹(2D₀wⁿ + (2M/Δt)vⁿ) − wⁿ, with D₀
-    /// the diagonal part of A: a diagonal product instead of a banded one.
+    /// the diagonal part of A: a diagonal product instead of a banded one. A pending
+    /// commit is applied to each pair as the forward substitution reaches it.
     pub fn begin_step(&mut self) {
-        let rhs = |c: &NodePair, w: Lanes, v: Lanes| c.twice_diag * w + c.two_m_over_dt * v;
-        let free = &mut self.free[..];
-        // The right-hand side formed as the forward substitution reaches each pair.
-        let state = self.w.iter().zip(&self.v);
-        let pairs_rhs = self
-            .pairs
-            .iter()
-            .zip(state)
-            .map(|(c, (&w, &v))| rhs(c, w, v));
-        let mut middle = rhs(&self.middle, self.w_middle, self.v_middle).to_array();
-        self.solver.solve_from(free, pairs_rhs, &mut middle);
-        let mut volume = Lanes::default();
-        for ((f, c), &w) in free.iter_mut().zip(&self.pairs).zip(&self.w) {
-            *f = *f - w;
-            volume = volume + c.area * *f;
+        #[cfg(test)]
+        if self.reference {
+            return self.begin_step_reference();
         }
-        self.free_middle = Lanes::from(middle) - self.w_middle;
+        let two_over_dt = self.two_over_dt;
+        let free = &mut self.free[..];
+        let ends = match self.pending.take() {
+            Some(loads) => {
+                self.middle.advance(self.free_middle, loads, two_over_dt);
+                self.solver
+                    .forward_with(free, &mut self.nodes, |free, node| {
+                        node.advance(free, loads, two_over_dt);
+                        node.rhs()
+                    })
+            }
+            None => self
+                .solver
+                .forward_with(free, &mut self.nodes, |_, node| node.rhs()),
+        };
+        let mut middle = self.middle.rhs().to_array();
+        let nodes = &self.nodes[..];
+        self.solver
+            .backward_with(free, &mut middle, ends, nodes, |x, node| x - node.w);
+        self.free_middle = Lanes::from(middle) - self.middle.w;
+        let mut volume = Lanes::default();
+        for (node, &f) in nodes.iter().zip(&*free) {
+            volume = volume + node.area * f;
+        }
         self.free_volume = (volume + self.middle.area * self.free_middle).sum();
     }
 
@@ -225,28 +301,31 @@ impl PlateStepper {
         self.pressure_volume
     }
 
-    /// Ends the step with the final step-mean pressure and voltage.
+    /// Ends the step with the final step-mean pressure and voltage. O(1): the state's
+    /// update waits for the next [`Self::begin_step`] (module documentation).
     pub fn commit(&mut self, pressure: f64, voltage: f64) {
-        let two_over_dt = self.two_over_dt;
-        // A padding row's constants are zero, so its state stays zero.
-        let update = |c: &NodePair, free: Lanes, w: &mut Lanes, v: &mut Lanes| {
-            let w_new = free + pressure * c.pressure_response + voltage * c.voltage_response;
-            *v = two_over_dt * (w_new - *w) - *v;
-            *w = w_new;
-        };
-        let state = self.w.iter_mut().zip(self.v.iter_mut());
-        for ((w, v), (c, &free)) in state.zip(self.pairs.iter().zip(&self.free)) {
-            update(c, free, w, v);
+        #[cfg(test)]
+        if self.reference {
+            return self.commit_reference(pressure, voltage);
         }
-        update(
-            &self.middle,
-            self.free_middle,
-            &mut self.w_middle,
-            &mut self.v_middle,
-        );
+        // A second commit without a step between them applies the first one now.
+        if let Some(loads) = self.pending.take() {
+            self.apply(loads);
+        }
+        self.pending = Some(Loads { pressure, voltage });
         // The same trapezoidal identity holds for the linear functional ∫(·)dA.
         let volume = self.trial_swept_volume(pressure, voltage);
-        self.volume_rate = two_over_dt * (volume - self.volume) - self.volume_rate;
+        self.volume_rate = self.two_over_dt * (volume - self.volume) - self.volume_rate;
         self.volume = volume;
+    }
+
+    /// Applies a committed step's loads to the nodes' state (a padding row's constants
+    /// are zero, so its state stays zero).
+    fn apply(&mut self, loads: Loads) {
+        let two_over_dt = self.two_over_dt;
+        for (node, &free) in self.nodes.iter_mut().zip(&self.free) {
+            node.advance(free, loads, two_over_dt);
+        }
+        self.middle.advance(self.free_middle, loads, two_over_dt);
     }
 }
