@@ -135,26 +135,8 @@ impl PlateGrid {
             };
         }
         let rp = spec.piezo_radius;
-        // k + 1 inner nodes (0..=k), m = n − 1 − k outer nodes; pick k so h1 ≈ h2.
-        let spacing = |k: usize| {
-            let h1 = rp / (k as f64 + 0.5);
-            let h2 = (rd - rp) / ((n - 1 - k) as f64 - 0.5);
-            (h1, h2)
-        };
-        let k = (0..=n - 2)
-            .min_by(|&a, &b| {
-                let ra = {
-                    let (h1, h2) = spacing(a);
-                    (h1 / h2).ln().abs()
-                };
-                let rb = {
-                    let (h1, h2) = spacing(b);
-                    (h1 / h2).ln().abs()
-                };
-                ra.total_cmp(&rb)
-            })
-            .unwrap_or(0);
-        let (h1, h2) = spacing(k);
+        let k = interface_index(rp, rd, n);
+        let (h1, h2) = interface_spacings(rp, rd, n, k);
         let mut nodes = Vec::with_capacity(n);
         let mut faces = Vec::with_capacity(n - 1);
         for i in 0..=k {
@@ -190,6 +172,38 @@ impl PlateGrid {
     }
 }
 
+/// The inner and outer grid spacings h₁ = R_p/(k + ½), h₂ = (R_d − R_p)/(n − 1 − k − ½)
+/// when the face at R_p is face k of an n-node grid (k + 1 inner nodes 0..=k, n − 1 − k
+/// outer ones), m.
+fn interface_spacings(rp: f64, rd: f64, n: usize, k: usize) -> (f64, f64) {
+    let h1 = rp / (k as f64 + 0.5);
+    let h2 = (rd - rp) / ((n - 1 - k) as f64 - 0.5);
+    (h1, h2)
+}
+
+/// The face k ∈ 0..=n−2 at R_p: the one whose spacings are closest in ratio, least
+/// |ln(h₁/h₂)| (the first of equals).
+///
+/// h₁/h₂ falls strictly with k, so the misfit falls to its least value next to the crossing
+/// h₁ = h₂, at k* = R_p(n − 1)/R_d − ½, and rises after it: the least is at ⌊k*⌋ or ⌈k*⌉,
+/// and only those and one neighbour on each side (against the rounding of k*) are compared,
+/// instead of all n − 1 faces at two logarithms a comparison. Any other face's ratio is off
+/// by a factor of at least 1 + 1/n from theirs, far beyond round-off, so the choice is that
+/// of the full search (the tests compare the two).
+fn interface_index(rp: f64, rd: f64, n: usize) -> usize {
+    let misfit = |k: usize| {
+        let (h1, h2) = interface_spacings(rp, rd, n, k);
+        (h1 / h2).ln().abs()
+    };
+    let crossing = (rp * (n - 1) as f64 / rd - 0.5).floor();
+    // 0 ≤ R_p/R_d ≤ 1, so the crossing is within [−1, n − 2] and the casts are exact.
+    let first = (crossing.max(1.0) - 1.0) as usize;
+    let last = ((crossing + 2.0).max(0.0) as usize).min(n - 2);
+    (first.min(last)..=last)
+        .min_by(|&a, &b| misfit(a).total_cmp(&misfit(b)))
+        .unwrap_or(0)
+}
+
 /// The semi-discrete plate: M ẅ + C ẇ + K w = a·p + f_p·V over the free nodes
 /// (all but the clamped edge node).
 #[derive(Debug, Clone)]
@@ -204,10 +218,9 @@ pub struct Plate {
 }
 
 impl Plate {
-    /// Assembles the operators for `spec`.
-    // Long (≈95 lines): one pass over the control volumes assembling the lumped mass,
-    // damping and area with the curvature stencils of the stiffness, then the piezo
-    // load; split, each operator would walk the grid and its faces again.
+    /// Assembles the operators for `spec`: one pass over the control volumes assembling the
+    /// lumped mass, damping and area with the curvature stencils of the stiffness, then the
+    /// piezo load.
     pub fn new(spec: PlateSpec) -> Result<Plate> {
         spec.validate()?;
         let grid = PlateGrid::build(&spec);
@@ -247,43 +260,8 @@ impl Plate {
                 damping[i] = weight * spec.damping;
                 area[i] = weight;
             }
-            // Curvature stencils over nodes (i−1, i, i+1); index None = fixed node.
-            let (kr, kt) = if i == 0 {
-                let g = r[1] - r[0];
-                let c = 1.0 / (g * f[0]);
-                ([0.0, -c, c], [0.0, -c, c])
-            } else if i == n_all - 1 {
-                let g = r[i] - r[i - 1];
-                let width = 2.0 * (rd - f[i - 1]);
-                ([2.0 / (g * width), 0.0, 0.0], [0.0; 3])
-            } else {
-                let gm = r[i] - r[i - 1];
-                let gp = r[i + 1] - r[i];
-                let width = f[i] - f[i - 1];
-                let c = 0.5 / r[i];
-                (
-                    [
-                        1.0 / (gm * width),
-                        -(1.0 / gp + 1.0 / gm) / width,
-                        1.0 / (gp * width),
-                    ],
-                    [-c / gm, c * (1.0 / gm - 1.0 / gp), c / gp],
-                )
-            };
-            let nu = s.poisson_ratio;
-            let w = a * s.rigidity;
-            for p in 0..3 {
-                for q in 0..3 {
-                    let (Some(ip), Some(iq)) = (dof(i, p, n_free), dof(i, q, n_free)) else {
-                        continue;
-                    };
-                    if ip > iq {
-                        continue; // symmetric storage: each off-diagonal pair once
-                    }
-                    let e = kr[p] * kr[q] + nu * (kr[p] * kt[q] + kt[p] * kr[q]) + kt[p] * kt[q];
-                    stiffness.add(ip, iq, w * e);
-                }
-            }
+            let (kr, kt) = curvature_stencils(&grid, rd, i);
+            add_bending_energy(&mut stiffness, i, a * s.rigidity, s.poisson_ratio, kr, kt);
         }
         let mut piezo_load = vec![0.0; n_free];
         if let Some(k) = grid.interface_face {
@@ -368,10 +346,168 @@ impl Plate {
     }
 }
 
-/// Maps stencil position p (0: i−1, 1: i, 2: i+1) of node i to a free unknown,
-/// folding the mirror ghosts: at the centre the ghost of node −1 is node 1, at the
-/// edge the ghost beyond R_d is node N−2 (already folded into the edge stencil).
-fn dof(i: usize, p: usize, n_free: usize) -> Option<usize> {
-    let j = (i + p).checked_sub(1)?;
-    (j < n_free).then_some(j)
+/// The curvature stencils κ_r and κ_θ of node i over nodes (i−1, i, i+1) (module
+/// documentation; a fixed or absent node's entry is zero).
+fn curvature_stencils(grid: &PlateGrid, rd: f64, i: usize) -> ([f64; 3], [f64; 3]) {
+    let (r, f) = (&grid.nodes, &grid.faces);
+    if i == 0 {
+        let g = r[1] - r[0];
+        let c = 1.0 / (g * f[0]);
+        ([0.0, -c, c], [0.0, -c, c])
+    } else if i == r.len() - 1 {
+        let g = r[i] - r[i - 1];
+        let width = 2.0 * (rd - f[i - 1]);
+        ([2.0 / (g * width), 0.0, 0.0], [0.0; 3])
+    } else {
+        let gm = r[i] - r[i - 1];
+        let gp = r[i + 1] - r[i];
+        let width = f[i] - f[i - 1];
+        let c = 0.5 / r[i];
+        (
+            [
+                1.0 / (gm * width),
+                -(1.0 / gp + 1.0 / gm) / width,
+                1.0 / (gp * width),
+            ],
+            [-c / gm, c * (1.0 / gm - 1.0 / gp), c / gp],
+        )
+    }
+}
+
+/// Adds node i's term of the discrete bending energy, weight `w` = a_i B_i, to the
+/// stiffness: w·(κ_r[p]κ_r[q] + ν(κ_r[p]κ_θ[q] + κ_θ[p]κ_r[q]) + κ_θ[p]κ_θ[q]) for each pair
+/// of stencil positions p ≤ q on free unknowns (symmetric storage: each off-diagonal pair
+/// once). Written into the diagonals directly, since the free unknowns of the positions
+/// (i−1, i, i+1) are known: the centre has no i−1, and the edge node is fixed, so only
+/// its i−1 is free. Each entry gets its terms in ascending i, as before.
+fn add_bending_energy(k: &mut SymPenta, i: usize, w: f64, nu: f64, kr: [f64; 3], kt: [f64; 3]) {
+    let term = |p: usize, q: usize| {
+        let e = kr[p] * kr[q] + nu * (kr[p] * kt[q] + kt[p] * kr[q]) + kt[p] * kt[q];
+        w * e
+    };
+    let n_free = k.len();
+    // Which of positions i (1) and i+1 (2) are free unknowns.
+    let (own, next) = (i < n_free, i + 1 < n_free);
+    if i >= 1 {
+        k.diag[i - 1] += term(0, 0);
+        if own {
+            k.upper1[i - 1] += term(0, 1);
+        }
+        if next {
+            k.upper2[i - 1] += term(0, 2);
+        }
+    }
+    if own {
+        k.diag[i] += term(1, 1);
+        if next {
+            k.upper1[i] += term(1, 2);
+            k.diag[i + 1] += term(2, 2);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::device::Device;
+
+    /// Maps stencil position p (0: i−1, 1: i, 2: i+1) of node i to a free unknown,
+    /// folding the mirror ghosts: at the centre the ghost of node −1 is node 1, at the
+    /// edge the ghost beyond R_d is node N−2 (already folded into the edge stencil).
+    fn dof(i: usize, p: usize, n_free: usize) -> Option<usize> {
+        let j = (i + p).checked_sub(1)?;
+        (j < n_free).then_some(j)
+    }
+
+    /// The stiffness assembled as before [`add_bending_energy`]: every pair of stencil
+    /// positions through [`SymPenta::add`].
+    fn stiffness_by_add(plate: &Plate) -> SymPenta {
+        let (spec, grid) = (plate.spec(), plate.grid());
+        let (n_all, n_free) = (grid.len(), plate.n_free());
+        let f = &grid.faces;
+        let mut stiffness = SymPenta::zeros(n_free);
+        for i in 0..n_all {
+            let s = match grid.interface_face {
+                Some(k) if i <= k => spec.inner,
+                Some(_) => spec.outer,
+                None => spec.uniform_section(),
+            };
+            let lo = if i == 0 { 0.0 } else { f[i - 1] };
+            let hi = if i == n_all - 1 { spec.radius } else { f[i] };
+            let w = PI * (hi * hi - lo * lo) * s.rigidity;
+            let (kr, kt) = curvature_stencils(grid, spec.radius, i);
+            let nu = s.poisson_ratio;
+            for p in 0..3 {
+                for q in 0..3 {
+                    let (Some(ip), Some(iq)) = (dof(i, p, n_free), dof(i, q, n_free)) else {
+                        continue;
+                    };
+                    if ip > iq {
+                        continue;
+                    }
+                    let e = kr[p] * kr[q] + nu * (kr[p] * kt[q] + kt[p] * kr[q]) + kt[p] * kt[q];
+                    stiffness.add(ip, iq, w * e);
+                }
+            }
+        }
+        stiffness
+    }
+
+    /// The interface face by the full search it replaced: every face, two logarithms a
+    /// comparison.
+    fn interface_index_by_full_search(rp: f64, rd: f64, n: usize) -> usize {
+        let misfit = |k: usize| {
+            let (h1, h2) = interface_spacings(rp, rd, n, k);
+            (h1 / h2).ln().abs()
+        };
+        (0..=n - 2)
+            .min_by(|&a, &b| misfit(a).total_cmp(&misfit(b)))
+            .unwrap_or(0)
+    }
+
+    #[test]
+    fn interface_search_is_the_full_search() {
+        let rd = 12.7e-3;
+        for n in [MIN_NODES, 5, 7, 20, 21, 64, 100, 257, 1000] {
+            for j in 1..600 {
+                // R_p/R_d over (0, 1), and the grid's own crossings (R_p/R_d = (k + ½)/(n − 1),
+                // where two faces tie in exact arithmetic) and ulps either side of them.
+                let rel = j as f64 / 600.0;
+                let k = (j % (n - 1)) as f64;
+                let tie = (k + 0.5) / (n - 1) as f64;
+                for rp in [
+                    rel * rd,
+                    tie * rd,
+                    (tie * rd).next_up(),
+                    (tie * rd).next_down(),
+                ] {
+                    if !(rp > 0.0 && rp < rd) {
+                        continue;
+                    }
+                    assert_eq!(
+                        interface_index(rp, rd, n),
+                        interface_index_by_full_search(rp, rd, n),
+                        "n = {n}, R_p = {rp:e}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn stiffness_is_the_one_assembled_by_add() {
+        let crook = Device::crook();
+        for n in [MIN_NODES, 5, 20, 37, 100] {
+            for rel in [0.0, 0.3, 0.8661, 1.0] {
+                let mut spec = crook.plate_spec(n);
+                spec.piezo_radius = rel * spec.radius;
+                let plate = Plate::new(spec).expect("plate");
+                assert_eq!(
+                    plate.stiffness(),
+                    &stiffness_by_add(&plate),
+                    "n = {n}, {rel}"
+                );
+            }
+        }
+    }
 }
