@@ -21,6 +21,7 @@
 use crate::error::{ModelError, Result};
 use crate::model::plate::Plate;
 use nalgebra::{DMatrix, SymmetricEigen};
+use std::collections::VecDeque;
 use std::f64::consts::PI;
 
 /// One natural mode of the undamped plate.
@@ -79,6 +80,10 @@ const MAX_ITERATIONS: usize = 200;
 pub const DENSE_MAX_NODES: usize = 200;
 /// Cap of [`fundamental_mode`]'s iterations (it stops earlier at its fixed point).
 const INVERSE_ITERATIONS: usize = 500;
+/// Longest cycle of the last bits that [`fundamental_mode`] recognises (see there): the 14
+/// cycling plates of its test (Crook grids of 8–200 nodes over the PZT study's radii and
+/// thicknesses, pressure-jump devices) repeat with periods 2–13, from iteration 14–25.
+const LONGEST_CYCLE: usize = 16;
 
 /// The fundamental mode alone, by inverse iteration on K φ = ω² M φ with the plate's
 /// banded factorisation: O(N) per iteration, so it serves any grid. Mode 1 is positive
@@ -86,23 +91,33 @@ const INVERSE_ITERATIONS: usize = 500;
 /// by (ω₁/ω₂)² ≈ 1/15 per step. It stops when an iteration leaves the normalised vector
 /// unchanged to the last bit — its floating-point fixed point, after which every further
 /// iteration is the same, so the result is that of any longer run; where the last bits
-/// cycle instead — on every grid tested, 8, 20 and 100 nodes — it runs to the cap as
-/// before. The former test, 1e-14 on the Rayleigh quotient xᵀKx/xᵀMx, stays beside it:
-/// it sits below that quotient's ε·λ_max/λ₁ cancellation noise, so on most grids it is
-/// never met, but dropping it changes the last digits of studies where it is.
+/// cycle instead — on every grid tested, 8, 20 and 100 nodes — it ran to the cap as
+/// before, and it now ends as soon as the vector repeats one of the last
+/// [`LONGEST_CYCLE`] iterates, with the iterate the cap would have ended on (below). The
+/// former test, 1e-14 on the Rayleigh quotient xᵀKx/xᵀMx, stays beside it: it sits below
+/// that quotient's ε·λ_max/λ₁ cancellation noise, so on most grids it is never met, but
+/// dropping it changes the last digits of studies where it is.
 pub fn fundamental_mode(plate: &Plate) -> Result<Mode> {
     Ok(inverse_iteration(plate)?.0)
 }
 
-/// [`fundamental_mode`] and its iteration count.
+/// [`fundamental_mode`] and its iteration count (as if run to the cap when the last bits
+/// cycle).
 fn inverse_iteration(plate: &Plate) -> Result<(Mode, usize)> {
-    let n = plate.n_free();
+    inverse_iteration_ending_cycles(plate, true)
+}
+
+/// [`inverse_iteration`], with the end at a cycle of the last bits (`end_cycles`) or, as
+/// before it, always running to the cap (the tests' oracle).
+fn inverse_iteration_ending_cycles(plate: &Plate, end_cycles: bool) -> Result<(Mode, usize)> {
     let k = plate.stiffness();
     let ldl = k.factor()?;
     let m = plate.mass();
-    let mut x = vec![1.0; n];
-    let mut kx = vec![0.0; n];
+    let mut x = vec![1.0; plate.n_free()];
+    let mut kx = vec![0.0; x.len()];
     let mut lambda = f64::NAN;
+    // The last iterates and their quotients, the newest first.
+    let mut recent: VecDeque<(Vec<f64>, f64)> = VecDeque::with_capacity(LONGEST_CYCLE + 1);
     let mut iterations = 0;
     while iterations < INVERSE_ITERATIONS {
         iterations += 1;
@@ -128,6 +143,25 @@ fn inverse_iteration(plate: &Plate) -> Result<(Mode, usize)> {
         if fixed || settled {
             break;
         }
+        // x_t = x_{t−p}: the iteration is a function of x alone, so from here it repeats
+        // the last p iterates, whose stop tests (each on a quotient and the one before it)
+        // all failed; it would run to the cap and end on the iterate at the cap's phase.
+        if !end_cycles {
+            continue;
+        }
+        if let Some(j) = recent.iter().position(|(seen, _)| *seen == x) {
+            let p = j + 1;
+            let phase = (INVERSE_ITERATIONS - iterations) % p;
+            (x, lambda) = recent
+                .swap_remove_back(p - 1 - phase)
+                .expect("in the window");
+            iterations = INVERSE_ITERATIONS;
+            break;
+        }
+        if recent.len() == LONGEST_CYCLE {
+            recent.pop_back();
+        }
+        recent.push_front((x.clone(), lambda));
     }
     Ok((mode_from(plate, lambda, unit_peak(&x))?, iterations))
 }
@@ -378,6 +412,47 @@ mod tests {
             );
             eprintln!("{nodes} nodes: inverse iteration stops after {iterations}");
         }
+    }
+
+    /// Ending the inverse iteration at a cycle of its last bits gives the mode and the
+    /// count of running it to the cap, bit for bit, on the shipped devices' grids and the
+    /// PZT study's range of PZT radii and thicknesses.
+    #[test]
+    fn ending_at_a_cycle_is_running_to_the_cap() {
+        let mut plates = Vec::new();
+        for nodes in [8, 20, 21, 50, 100, 200] {
+            for (rel, thickness) in [(0.3, 50e-6), (0.6, 126e-6), (0.8661, 100e-6), (1.0, 300e-6)] {
+                let mut device = Device::crook();
+                device.piezo.radius = rel * device.diaphragm.radius;
+                device.piezo.thickness = thickness;
+                plates.push(Plate::new(device.plate_spec(nodes)).expect("plate"));
+            }
+        }
+        for g in [1e-6, 10e-6, 625e-6] {
+            let device = Device::pressure_jump_undamped(g, 0.2 * g).expect("device");
+            for nodes in [20, 40] {
+                plates.push(Plate::new(device.plate_spec(nodes)).expect("plate"));
+            }
+        }
+        let mut ended = 0;
+        for plate in &plates {
+            let (fast, n_fast) = inverse_iteration(plate).expect("mode 1");
+            let (full, n_full) = inverse_iteration_ending_cycles(plate, false).expect("mode 1");
+            assert_eq!(
+                (fast, n_fast),
+                (full, n_full),
+                "{} nodes",
+                plate.n_free() + 1
+            );
+            ended += usize::from(n_full == INVERSE_ITERATIONS);
+        }
+        // Many of them cycle (14 of the 30 when this was written), so the end at a cycle
+        // is exercised.
+        assert!(
+            ended * 3 > plates.len(),
+            "{ended} of {} cycle",
+            plates.len()
+        );
     }
 
     /// At the 1000-node maximum the iteration still converges (in a handful of
