@@ -12,10 +12,11 @@
 //! loop of a step is two-wide, with no gathers; [`PlateStepper::deflection`] returns the
 //! natural order.
 
-//! The committed step is applied lazily: [`PlateStepper::commit`] records the step's loads
-//! and the next [`PlateStepper::begin_step`] advances each pair's state as its forward
-//! substitution reaches it, one pass over the state instead of two. The accessors see the
-//! committed state either way (the same arithmetic on the fly while a commit is pending).
+//! On grids of [`LAZY_COMMIT_PAIRS`] pairs or more the committed step is applied lazily:
+//! [`PlateStepper::commit`] records the step's loads and the next
+//! [`PlateStepper::begin_step`] advances each pair's state as its forward substitution
+//! reaches it, one pass over the state instead of two. The accessors see the committed
+//! state either way (the same arithmetic on the fly while a commit is pending).
 
 use super::Plate;
 use crate::error::{Result, require_positive};
@@ -24,6 +25,17 @@ use crate::model::twisted_penta::TwistedPenta;
 
 #[cfg(test)]
 mod reference;
+
+/// Pairs from which [`PlateStepper::commit`] is lazy (module documentation). The lazy
+/// commit takes fewer instructions on every grid (at N_d = N_o = 20, 2 542 against 2 595 a
+/// coupled step, callgrind), but it moves the state's update from the end of the step into
+/// `begin_step`, between the orifice's linearisation and the pressure balance that waits
+/// for it; on small grids that costs more than it saves. Best blocks of 10⁵ steps (Crook
+/// device, coupled, lazy against eager): 0.2804 against 0.2732 µs at N = 20 (9 pairs),
+/// 0.3628 against 0.3611 µs at 30 (14 pairs), 0.4463 against 0.4499 µs at 40 (19 pairs),
+/// 0.7969 against 0.8158 µs at 80; the plate alone gains from 30 on (0.1156 against
+/// 0.1199 µs).
+pub const LAZY_COMMIT_PAIRS: usize = 14;
 
 /// Per-node constants of a step and the state, for a pair of nodes (zero for a padding
 /// row). The state is the committed one, or the one before it while a commit is pending.
@@ -91,6 +103,8 @@ pub struct PlateStepper {
     free_volume: f64,
     /// The loads of a committed step not yet applied to the nodes' state.
     pending: Option<Loads>,
+    /// Whether commits are lazy ([`LAZY_COMMIT_PAIRS`]).
+    lazy: bool,
     /// ∫w dA and ∫ẇ dA of the committed state, kept in O(1) per step.
     volume: f64,
     volume_rate: f64,
@@ -151,6 +165,7 @@ impl PlateStepper {
             free_middle: Lanes::default(),
             free_volume: 0.0,
             pending: None,
+            lazy: layout.pairs >= LAZY_COMMIT_PAIRS,
             volume: 0.0,
             volume_rate: 0.0,
             solver,
@@ -301,8 +316,8 @@ impl PlateStepper {
         self.pressure_volume
     }
 
-    /// Ends the step with the final step-mean pressure and voltage. O(1): the state's
-    /// update waits for the next [`Self::begin_step`] (module documentation).
+    /// Ends the step with the final step-mean pressure and voltage. On a lazy grid O(1):
+    /// the state's update waits for the next [`Self::begin_step`] (module documentation).
     pub fn commit(&mut self, pressure: f64, voltage: f64) {
         #[cfg(test)]
         if self.reference {
@@ -312,7 +327,12 @@ impl PlateStepper {
         if let Some(loads) = self.pending.take() {
             self.apply(loads);
         }
-        self.pending = Some(Loads { pressure, voltage });
+        let loads = Loads { pressure, voltage };
+        if self.lazy {
+            self.pending = Some(loads);
+        } else {
+            self.apply(loads);
+        }
         // The same trapezoidal identity holds for the linear functional ∫(·)dA.
         let volume = self.trial_swept_volume(pressure, voltage);
         self.volume_rate = self.two_over_dt * (volume - self.volume) - self.volume_rate;

@@ -1,10 +1,11 @@
 //! The test oracle for [`PlateStepper`]: the eager step it replaced, kept for the tests
 //! only. There `commit` advanced the state in a pass of its own and `begin_step` formed
-//! w^{n+1} − wⁿ in a third (after the solve, plain loops); now the commit is applied as the
-//! next forward substitution reaches each pair, the offset by wⁿ is stored by the backward
+//! w^{n+1} − wⁿ in a third (after the solve, plain loops); now, on grids of
+//! [`super::LAZY_COMMIT_PAIRS`] pairs or more, the commit is applied as the next forward
+//! substitution reaches each pair, on every grid the offset by wⁿ is stored by the backward
 //! substitution, and both substitutions are unrolled by two pairs. The arithmetic is the
 //! same, so this module's tests hold coupled, vacuum and ring-down runs of both to the last
-//! bit at every step.
+//! bit at every step, with eager and lazy commits.
 //!
 //! A stepper uses the oracle when it is built inside [`with_reference`] (a thread-local
 //! request, so that an [`crate::model::actuator::Actuator`] built there gets one without a
@@ -133,6 +134,19 @@ mod tests {
         largest
     }
 
+    /// The grids of these tests cover both kinds of commit.
+    #[test]
+    fn the_tests_cover_the_eager_and_the_lazy_commit() {
+        let lazy = |nodes: usize| {
+            let plate = Plate::new(Device::crook().plate_spec(nodes)).expect("plate");
+            PlateStepper::new(plate, 2.5e-6).expect("stepper").lazy
+        };
+        assert_eq!(
+            [20, 21, 23, 37, 41, 80].map(lazy),
+            [false, false, false, true, true, true]
+        );
+    }
+
     #[test]
     fn coupled_runs_match_the_oracle_bit_for_bit() {
         for n in [20, 21, 80] {
@@ -164,9 +178,10 @@ mod tests {
     /// vacuum.
     #[test]
     fn ring_down_from_a_set_state_matches_the_oracle_bit_for_bit() {
-        for environment in [Environment::Coupled, Environment::Vacuum] {
-            let config = crook_config(20, environment);
-            let plate = Plate::new(Device::crook().plate_spec(20)).expect("plate");
+        let cases = [(20, Environment::Coupled), (20, Environment::Vacuum)];
+        for (n, environment) in cases.into_iter().chain([(80, Environment::Vacuum)]) {
+            let config = crook_config(n, environment);
+            let plate = Plate::new(Device::crook().plate_spec(n)).expect("plate");
             let w0 = plate.static_deflection(200.0, 0.0).expect("SPD");
             let v0 = vec![0.0; w0.len()];
             let moved = compare(Device::crook(), config, &Waveform::Off, |actuator| {
@@ -186,8 +201,15 @@ mod tests {
     /// `begin_step`s without a commit.
     #[test]
     fn unusual_call_orders_match_the_oracle_bit_for_bit() {
+        for nodes in [23, 41] {
+            unusual_call_orders(nodes);
+        }
+    }
+
+    /// [`unusual_call_orders_match_the_oracle_bit_for_bit`] on a grid of `nodes` nodes.
+    fn unusual_call_orders(nodes: usize) {
         let build = || {
-            let plate = Plate::new(Device::crook().plate_spec(23)).expect("plate");
+            let plate = Plate::new(Device::crook().plate_spec(nodes)).expect("plate");
             PlateStepper::new(plate, 2.5e-6).expect("stepper")
         };
         let (mut fast, mut oracle) = (build(), with_reference(build));
@@ -210,7 +232,7 @@ mod tests {
                 s.commit(50.0 * (0.2 * k as f64).cos(), 3.0);
             }
         }
-        assert_eq!(observed(&fast), observed(&oracle));
+        assert_eq!(observed(&fast), observed(&oracle), "{nodes} nodes");
         assert!(fast.centre_deflection() != 0.0);
     }
 }
