@@ -355,7 +355,7 @@ impl Actuator {
     }
 
     /// Advances one step under `drive`.
-    // Long (≈110 lines) on purpose: the coupled step of the module docs, read top to
+    // Long (≈90 lines) on purpose: the coupled step of the module docs, read top to
     // bottom in one place (plate predictor, orifice linearisation, cavity balance,
     // commit); split, its hot state would pass through many small calls.
     pub fn step(&mut self, drive: &Waveform) -> Result<&Sample> {
