@@ -592,3 +592,86 @@ impl Actuator {
         self.steps.is_multiple_of(self.poll_interval())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const RADIUS: f64 = 1e-3;
+    const RUNAWAY: f64 = 3000.0;
+
+    fn ends(mass: f64, pressure: f64, swept: f64, centre: f64, outlet: f64) -> StepEnds {
+        StepEnds {
+            cavity: CavityState {
+                mass,
+                volume: 1e-9,
+                density: mass / 1e-9,
+                pressure,
+            },
+            swept,
+            centre,
+            outlet,
+        }
+    }
+
+    fn message(e: &StepEnds) -> String {
+        match e.diagnose(1.0, RADIUS) {
+            ModelError::Diverged { what, .. } => what,
+            other => panic!("not a divergence: {other}"),
+        }
+    }
+
+    /// The branch-free test accepts exactly the steps the separate checks accepted, and a
+    /// refused step's error names the first failed check in their order.
+    #[test]
+    fn the_step_checks_accept_and_refuse_as_the_separate_checks_did() {
+        let good = ends(1e-9, 1e5, 1e-12, 1e-6, 10.0);
+        assert!(good.within(RADIUS, RUNAWAY));
+        // At the limits themselves the step is still accepted (the checks were strict).
+        assert!(ends(1e-9, 1e5, 0.0, RADIUS, -RUNAWAY).within(RADIUS, RUNAWAY));
+        let cases = [
+            (
+                ends(f64::NAN, 1e5, 1e-12, 1e-6, 10.0),
+                "non-physical cavity",
+            ),
+            (ends(-1e-9, 1e5, 1e-12, 1e-6, 10.0), "non-physical cavity"),
+            (
+                ends(f64::INFINITY, 1e5, 1e-12, 1e-6, 10.0),
+                "non-physical cavity",
+            ),
+            (
+                ends(1e-9, f64::NAN, 1e-12, 1e-6, 10.0),
+                "non-physical cavity",
+            ),
+            // A bad cavity is named before a runaway plate.
+            (
+                ends(f64::NAN, 1e5, 1e-12, 2.0 * RADIUS, 10.0),
+                "non-physical cavity",
+            ),
+            (ends(1e-9, 1e5, f64::NAN, 1e-6, 10.0), "non-finite"),
+            (ends(1e-9, 1e5, 1e-12, f64::INFINITY, 10.0), "non-finite"),
+            (ends(1e-9, 1e5, 1e-12, 1e-6, f64::NAN), "non-finite"),
+            (
+                ends(1e-9, 1e5, 1e-12, -2.0 * RADIUS, 10.0),
+                "runaway growth: centre",
+            ),
+            // A runaway plate is named before a runaway jet.
+            (
+                ends(1e-9, 1e5, 1e-12, 2.0 * RADIUS, 2.0 * RUNAWAY),
+                "runaway growth: centre",
+            ),
+            (
+                ends(1e-9, 1e5, 1e-12, 1e-6, -2.0 * RUNAWAY),
+                "runaway growth: jet",
+            ),
+        ];
+        for (e, expected) in cases {
+            assert!(!e.within(RADIUS, RUNAWAY), "refused: {expected}");
+            let what = message(&e);
+            assert!(
+                what.starts_with(expected),
+                "{what:?} should start with {expected:?}"
+            );
+        }
+    }
+}
