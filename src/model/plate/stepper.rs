@@ -11,7 +11,7 @@
 //! are stored in its pair layout (the two middle nodes as one more pair), so that every
 //! loop of a step is two-wide, with no gathers; [`PlateStepper::deflection`] returns the
 //! natural order.
-
+//!
 //! On grids of [`LAZY_COMMIT_PAIRS`] pairs or more the committed step is applied lazily:
 //! [`PlateStepper::commit`] records the step's loads and the next
 //! [`PlateStepper::begin_step`] advances each pair's state as its forward substitution
@@ -29,12 +29,14 @@ mod reference;
 /// Pairs from which [`PlateStepper::commit`] is lazy (module documentation). The lazy
 /// commit takes fewer instructions on every grid (at N_d = N_o = 20, 2 542 against 2 595 a
 /// coupled step, callgrind), but it moves the state's update from the end of the step into
-/// `begin_step`, between the orifice's linearisation and the pressure balance that waits
-/// for it; on small grids that costs more than it saves. Best blocks of 10⁵ steps (Crook
-/// device, coupled, lazy against eager): 0.2804 against 0.2732 µs at N = 20 (9 pairs),
-/// 0.3628 against 0.3611 µs at 30 (14 pairs), 0.4463 against 0.4499 µs at 40 (19 pairs),
-/// 0.7969 against 0.8158 µs at 80; the plate alone gains from 30 on (0.1156 against
-/// 0.1199 µs).
+/// `begin_step`, on the path of the pressure balance that waits for the orifice; on small
+/// grids that costs more than it saves. Best blocks of 10⁵ steps (Crook device, coupled,
+/// lazy against eager), with `begin_step` after the orifice's linearisation: 0.2804 against
+/// 0.2732 µs at N = 20 (9 pairs), 0.3628 against 0.3611 µs at 30 (14 pairs), 0.4463
+/// against 0.4499 µs at 40 (19 pairs), 0.7969 against 0.8158 µs at 80; the plate alone
+/// gains from 30 on (0.1156 against 0.1199 µs). Re-measured with `begin_step` between the
+/// orifice's factorisation and back substitution (the actuator's order now), 2·10⁴-step
+/// runs: 0.2304 against 0.2281 µs at 20, 0.2982 both at 30, so the threshold stands.
 pub const LAZY_COMMIT_PAIRS: usize = 14;
 
 /// Per-node constants of a step and the state, for a pair of nodes (zero for a padding
