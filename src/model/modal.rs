@@ -93,7 +93,7 @@ const LONGEST_CYCLE: usize = 16;
 /// iteration is the same, so the result is that of any longer run; where the last bits
 /// cycle instead — on every grid tested, 8, 20 and 100 nodes — it ran to the cap as
 /// before, and it now ends as soon as the vector repeats one of the last
-/// [`LONGEST_CYCLE`] iterates, with the iterate the cap would have ended on (below). The
+/// 16 iterates (`LONGEST_CYCLE`), with the iterate the cap would have ended on (below). The
 /// former test, 1e-14 on the Rayleigh quotient xᵀKx/xᵀMx, stays beside it: it sits below
 /// that quotient's ε·λ_max/λ₁ cancellation noise, so on most grids it is never met, but
 /// dropping it changes the last digits of studies where it is.
