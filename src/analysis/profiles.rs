@@ -46,7 +46,7 @@ impl Observer for ProfileRecorder {
             let (plate_radii, deflection) = actuator.deflection_profile();
             let (orifice_radii, velocity) = actuator
                 .orifice()
-                .map(|o| (o.radii().to_vec(), o.profile().to_vec()))
+                .map(|o| (o.radii().to_vec(), o.profile()))
                 .unwrap_or_default();
             self.snapshots.push(ProfileSnapshot {
                 time: sample.time,

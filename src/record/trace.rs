@@ -264,10 +264,7 @@ pub fn record_cancellable(
     let frame_of = |a: &Actuator| ProfileFrame {
         time: a.time(),
         deflection: a.deflection_profile().1,
-        orifice_velocity: a
-            .orifice()
-            .map(|o| o.profile().to_vec())
-            .unwrap_or_default(),
+        orifice_velocity: a.orifice().map(|o| o.profile()).unwrap_or_default(),
     };
     let mut samples = vec![*actuator.sample()];
     let mut frames = vec![frame_of(&actuator)];

@@ -471,7 +471,7 @@ fn trial_step_does_not_commit() {
     assert_eq!(orifice.trial_step(&input), first);
     orifice.commit();
     assert_eq!(orifice.mean_velocity(), first.mean_inlet_velocity);
-    let committed = orifice.profile().to_vec();
+    let committed = orifice.profile();
     assert_eq!(*committed.last().unwrap(), 0.0, "no slip");
     // A second commit without a trial must not advance again.
     orifice.commit();

@@ -161,7 +161,7 @@ fn transient(mut o: Orifice) -> (Vec<f64>, Vec<f64>) {
         means.push(o.trial_step(&input).mean_inlet_velocity);
         o.commit();
     }
-    (means, o.profile().to_vec())
+    (means, o.profile())
 }
 
 #[test]

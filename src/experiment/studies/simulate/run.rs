@@ -154,7 +154,9 @@ fn outlet_profile(actuator: &Actuator, s: &Sample) -> Vec<f64> {
     };
     let a = s.cavity_density / actuator.device().air.ambient_density;
     let b = s.jet_velocity - a * s.inlet_velocity;
-    orifice.profile().iter().map(|u| a * u + b).collect()
+    let mut profile = orifice.profile();
+    profile.iter_mut().for_each(|u| *u = a * *u + b);
+    profile
 }
 
 /// Export sample k of `n` in a period of `steps` steps: step round(k·steps/(n−1)).
