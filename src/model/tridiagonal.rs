@@ -123,6 +123,60 @@ pub struct Twisted {
     middle_adjoint: f64,
 }
 
+/// The running values of [`Twisted::factor`]'s sweep: the continuant θ_p and θ_{p−1}, the
+/// last pair's entries towards the middle over its pivots, its eliminated right-hand side,
+/// the adjoint's y and the last reciprocal pivots.
+#[derive(Clone, Copy)]
+struct Sweep {
+    theta: Lanes,
+    theta_prev: Lanes,
+    ahead: Lanes,
+    x_prev: Lanes,
+    y: Lanes,
+    q: Lanes,
+}
+
+impl Default for Sweep {
+    fn default() -> Sweep {
+        Sweep {
+            theta: Lanes::splat(1.0),
+            theta_prev: Lanes::default(),
+            ahead: Lanes::default(),
+            x_prev: Lanes::default(),
+            y: Lanes::default(),
+            q: Lanes::default(),
+        }
+    }
+}
+
+impl Sweep {
+    /// Factors and eliminates the pair of rows `r`, writing its factors to `f` and its
+    /// eliminated right-hand side to `x`.
+    #[inline(always)]
+    fn pair<const ADJOINT: bool>(&mut self, f: &mut [Lanes; 4], x: &mut Lanes, r: PairRows) {
+        if ADJOINT {
+            self.y = r.weight - self.ahead * self.y;
+        }
+        (self.theta, self.theta_prev) = (
+            r.diag * self.theta - r.coupling * self.theta_prev,
+            self.theta,
+        );
+        let q = self.theta_prev / self.theta;
+        let behind = r.toward_end * q;
+        self.ahead = r.toward_middle * q;
+        self.x_prev = r.rhs * q - behind * self.x_prev;
+        self.q = q;
+        *f = [q, behind, self.ahead, self.y];
+        *x = self.x_prev;
+    }
+
+    /// Restarts the continuant from (1, 1/d_p) (see [`Twisted::factor`]).
+    #[inline(always)]
+    fn restart(&mut self) {
+        (self.theta, self.theta_prev) = (Lanes::splat(1.0), self.q);
+    }
+}
+
 impl Twisted {
     /// Room for an m-row system (m ≥ 1).
     pub fn new(m: usize) -> Twisted {
@@ -211,26 +265,24 @@ impl Twisted {
         // division in the chain per run. The elimination's
         // chain (one multiply-subtract) and the adjoint's (the same, a pair behind) run
         // beside it.
-        let one = Lanes::splat(1.0);
-        let (mut theta, mut theta_prev) = (one, Lanes::default());
-        let (mut ahead, mut x_prev) = (Lanes::default(), Lanes::default());
-        let mut y = Lanes::default();
-        let mut q = Lanes::default();
-        for (factors, x) in factors.chunks_mut(RUN).zip(x.chunks_mut(RUN)) {
+        let mut sweep = Sweep::default();
+        // Whole runs as chunks of exactly `RUN` pairs, so that their inner loop has a known
+        // trip count (unrolled, no loop control a pair), then the pairs left over.
+        let (mut factor_runs, mut x_runs) =
+            (factors.chunks_exact_mut(RUN), x.chunks_exact_mut(RUN));
+        for (factors, x) in (&mut factor_runs).zip(&mut x_runs) {
             for ((f, x), r) in factors.iter_mut().zip(x.iter_mut()).zip(&mut rows) {
-                if ADJOINT {
-                    y = r.weight - ahead * y;
-                }
-                (theta, theta_prev) = (r.diag * theta - r.coupling * theta_prev, theta);
-                q = theta_prev / theta;
-                let behind = r.toward_end * q;
-                ahead = r.toward_middle * q;
-                x_prev = r.rhs * q - behind * x_prev;
-                *f = [q, behind, ahead, y];
-                *x = x_prev;
+                sweep.pair::<ADJOINT>(f, x, r);
             }
-            (theta, theta_prev) = (one, q);
+            sweep.restart();
         }
+        let (factors, x) = (factor_runs.into_remainder(), x_runs.into_remainder());
+        for ((f, x), r) in factors.iter_mut().zip(x.iter_mut()).zip(&mut rows) {
+            sweep.pair::<ADJOINT>(f, x, r);
+        }
+        let Sweep {
+            ahead, x_prev, y, ..
+        } = sweep;
         let [above_ahead, below_ahead] = ahead.to_array();
         let [x_above, x_below] = x_prev.to_array();
         let q = 1.0 / (middle.diag - middle.above * above_ahead - middle.below * below_ahead);

@@ -62,10 +62,10 @@ impl PairStencil {
 
 /// The rows of a step's system, pair by pair (see [`Orifice::factor_eliminate`]).
 struct StepRows<'a> {
-    stencil: std::slice::Iter<'a, PairStencil>,
-    /// The profile from the second pair on (ending with the middle row's value): each
-    /// pair's middle-side neighbours.
-    next_u: std::slice::Iter<'a, Lanes>,
+    /// Each pair's stencil with the profile from the second pair on (ending with the
+    /// middle row's value): each pair's middle-side neighbours. One zip of two slices, so
+    /// that a pair costs one end-of-rows test.
+    stencil_next_u: std::iter::Zip<std::slice::Iter<'a, PairStencil>, std::slice::Iter<'a, Lanes>>,
     /// Δt·s/ν, Δt·b/ν, Δt·a/ν and (1 − bΔt/2)/ν.
     source_dt: Lanes,
     b_dt: Lanes,
@@ -106,8 +106,7 @@ impl Iterator for StepRows<'_> {
     /// zeroed, so its Δu is zero.
     #[inline(always)]
     fn next(&mut self) -> Option<PairRows> {
-        let s = self.stencil.next()?;
-        let &u_mid = self.next_u.next()?;
+        let (s, &u_mid) = self.stencil_next_u.next()?;
         let (diag, rhs) = self.row(
             [s.neg_toward_end, s.diag, s.neg_toward_middle],
             [self.u_end, self.u_self, u_mid],
@@ -347,8 +346,7 @@ impl Orifice {
         let (stencil, u) = (&self.stencil[..], &self.u[..]);
         let scaled = |x: f64| Lanes::splat(x * c.inv_nu);
         let rows = StepRows {
-            stencil: stencil.iter(),
-            next_u: u[1..].iter(),
+            stencil_next_u: stencil.iter().zip(&u[1..]),
             source_dt: scaled(c.source * dt),
             b_dt: scaled(c.b * dt),
             a_dt: scaled(c.a * dt),
