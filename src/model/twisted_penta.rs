@@ -193,82 +193,79 @@ impl TwistedPenta {
     /// and their solution on exit; `middle` holds the middle rows' right-hand sides and
     /// gets their solution [x_k, x_{k+1}].
     pub fn solve_in_place(&self, x: &mut [Lanes], middle: &mut [f64; 2]) {
-        // No per-pair state: a vector of `()` does not allocate.
-        let mut none = vec![(); self.factors.len()];
-        let ends = self.forward_with(x, &mut none, |b, _| b);
-        self.backward_with(x, middle, ends, &none, |value, _| value);
+        let ends = self.forward_with(x, |b| *b, |x, y| *x = y);
+        self.backward_with(x, middle, ends, |x| *x, |x, value| *x = value);
     }
 
-    /// The forward substitution of a solve with the pairs' right-hand
-    /// sides formed by `rhs` as it reaches them, so that a caller's right-hand side costs no
-    /// pass of its own: `rhs` gets the value `x` held for the pair on entry and the pair's
-    /// entry of `states` (at least P of them), which it may update. `x` (length P) gets the
-    /// eliminated values; the returned last two of them go to [`Self::backward_with`]. The
-    /// same arithmetic as [`Self::solve_in_place`], bit for bit.
+    /// The forward substitution of a solve over per-pair states (at least P of them) that
+    /// hold the pairs' values: `rhs` forms a pair's right-hand side as the pass reaches it
+    /// (and may update the state), so that a caller's right-hand side costs no pass of its
+    /// own, and `keep` stores the eliminated value in the state; the returned last two of
+    /// them go to [`Self::backward_with`]. The same arithmetic as [`Self::solve_in_place`],
+    /// bit for bit. The values live in the states rather than in a slice of their own so
+    /// that the loop walks two arrays (factors and states), one pointer fewer to advance.
     ///
     /// Unrolled by two pairs, so that the recurrence's two carried values trade places by
     /// renaming instead of two register copies a pair, with half the loop overhead.
     #[inline(always)]
     pub fn forward_with<S>(
         &self,
-        x: &mut [Lanes],
         states: &mut [S],
-        mut rhs: impl FnMut(Lanes, &mut S) -> Lanes,
+        mut rhs: impl FnMut(&mut S) -> Lanes,
+        mut keep: impl FnMut(&mut S, Lanes),
     ) -> ForwardEnds {
         let factors = &self.factors[..];
-        let n = factors.len();
-        let (x, states) = (&mut x[..n], &mut states[..n]);
+        let states = &mut states[..factors.len()];
         let (f2, f_rest) = factors.as_chunks::<2>();
-        let (x2, x_rest) = x.as_chunks_mut::<2>();
         let (s2, s_rest) = states.as_chunks_mut::<2>();
         // y_p = b_p − F2_p y_{p−2} − F1_p y_{p−1}, the newer term subtracted last so that
         // the older one does not wait for it.
         let (mut older, mut newer) = (Lanes::default(), Lanes::default());
-        for ((f, x), s) in f2.iter().zip(x2.iter_mut()).zip(s2.iter_mut()) {
-            let [s0, s1] = s;
-            let first = (rhs(x[0], s0) - f[0].forward2 * older) - f[0].forward1 * newer;
-            let second = (rhs(x[1], s1) - f[1].forward2 * newer) - f[1].forward1 * first;
-            *x = [first, second];
+        for (f, [s0, s1]) in f2.iter().zip(s2.iter_mut()) {
+            let first = (rhs(s0) - f[0].forward2 * older) - f[0].forward1 * newer;
+            keep(s0, first);
+            let second = (rhs(s1) - f[1].forward2 * newer) - f[1].forward1 * first;
+            keep(s1, second);
             (older, newer) = (first, second);
         }
-        for ((f, x), s) in f_rest.iter().zip(x_rest.iter_mut()).zip(s_rest.iter_mut()) {
-            let value = (rhs(*x, s) - f.forward2 * older) - f.forward1 * newer;
-            *x = value;
+        for (f, s) in f_rest.iter().zip(s_rest.iter_mut()) {
+            let value = (rhs(s) - f.forward2 * older) - f.forward1 * newer;
+            keep(s, value);
             (older, newer) = (newer, value);
         }
         ForwardEnds { older, newer }
     }
 
     /// The middle pair and the backward substitution after [`Self::forward_with`]: `middle`
-    /// holds the middle rows' right-hand sides and gets their solution [x_k, x_{k+1}]; `x`
-    /// gets `store(solution, state)` of each pair (its entry of `states`), the solution
-    /// itself staying in the recurrence. Unrolled by two pairs like the forward pass.
+    /// holds the middle rows' right-hand sides and gets their solution [x_k, x_{k+1}]; each
+    /// pair's eliminated value is read from its state by `load`, and `store` gets the state
+    /// and the pair's solution, which itself stays in the recurrence. Unrolled by two pairs
+    /// like the forward pass.
     #[inline(always)]
     pub fn backward_with<S>(
         &self,
-        x: &mut [Lanes],
+        states: &mut [S],
         middle: &mut [f64; 2],
         ends: ForwardEnds,
-        states: &[S],
-        store: impl Fn(Lanes, &S) -> Lanes,
+        load: impl Fn(&S) -> Lanes,
+        mut store: impl FnMut(&mut S, Lanes),
     ) {
         let factors = &self.factors[..];
-        let n = factors.len();
-        let (x, states) = (&mut x[..n], &states[..n]);
+        let states = &mut states[..factors.len()];
         let (mut next, mut after) = self.solve_middle(middle, ends);
         let (f2, f_rest) = factors.as_chunks::<2>();
-        let (x2, x_rest) = x.as_chunks_mut::<2>();
-        let (s2, s_rest) = states.as_chunks::<2>();
+        let (s2, s_rest) = states.as_chunks_mut::<2>();
         // The odd pair (if any) is the one next to the middle: first on the way out.
-        for ((f, x), s) in f_rest.iter().zip(x_rest.iter_mut()).zip(s_rest) {
-            let value = (*x * f.inv_pivot - f.back2 * after) - f.back1 * next;
-            *x = store(value, s);
+        for (f, s) in f_rest.iter().zip(s_rest.iter_mut()) {
+            let value = (load(s) * f.inv_pivot - f.back2 * after) - f.back1 * next;
+            store(s, value);
             (after, next) = (next, value);
         }
-        for ((f, x), s) in f2.iter().zip(x2.iter_mut()).zip(s2).rev() {
-            let second = (x[1] * f[1].inv_pivot - f[1].back2 * after) - f[1].back1 * next;
-            let first = (x[0] * f[0].inv_pivot - f[0].back2 * next) - f[0].back1 * second;
-            *x = [store(first, &s[0]), store(second, &s[1])];
+        for (f, [s0, s1]) in f2.iter().zip(s2.iter_mut()).rev() {
+            let second = (load(s1) * f[1].inv_pivot - f[1].back2 * after) - f[1].back1 * next;
+            let first = (load(s0) * f[0].inv_pivot - f[0].back2 * next) - f[0].back1 * second;
+            store(s1, second);
+            store(s0, first);
             (after, next) = (second, first);
         }
     }
@@ -360,22 +357,33 @@ mod tests {
             let mut pairs = layout.pairs_of(&b);
             let mut middle = layout.middle_of(&b).to_array();
             // The right-hand side formed from a state as the forward pass reaches it, the
-            // stored values offset by the state: the same solve bit for bit.
-            let mut from = vec![Lanes::default(); pairs.len()];
-            let mut states = pairs.clone();
+            // stored values offset by the state: the same solve bit for bit. Each state is
+            // (value, offset).
+            let mut states: Vec<(Lanes, Lanes)> =
+                pairs.iter().map(|&b| (Lanes::default(), b)).collect();
             let mut middle_from = middle;
-            let ends = t.forward_with(&mut from, &mut states, |_, b| {
-                let rhs = *b;
-                *b = rhs + Lanes::splat(1.0);
-                rhs
-            });
-            t.backward_with(&mut from, &mut middle_from, ends, &states, |x, s| x - *s);
+            let ends = t.forward_with(
+                &mut states,
+                |(_, b)| {
+                    let rhs = *b;
+                    *b = rhs + Lanes::splat(1.0);
+                    rhs
+                },
+                |(x, _), y| *x = y,
+            );
+            t.backward_with(
+                &mut states,
+                &mut middle_from,
+                ends,
+                |&(x, _)| x,
+                |(x, s), value| *x = value - *s,
+            );
             let (mut plain, mut middle_plain) = (pairs.clone(), middle);
             t.solve_in_place_plain(&mut plain, &mut middle_plain);
             t.solve_in_place(&mut pairs, &mut middle);
             assert_eq!(plain, pairs, "n = {n}: the unrolled solve is the plain one");
             assert_eq!(middle_plain, middle, "n = {n}");
-            for ((f, p), s) in from.iter().zip(&pairs).zip(&states) {
+            for (p, (f, s)) in pairs.iter().zip(&states) {
                 assert_eq!(*f, *p - *s, "n = {n}: forward_with/backward_with");
             }
             assert_eq!(middle_from, middle, "n = {n}");

@@ -55,6 +55,10 @@ struct PairNode {
     /// Deflection and velocity.
     w: Lanes,
     v: Lanes,
+    /// The unloaded part of w^{n+1} (see [`PlateStepper::begin_step`]), and the solve's
+    /// values in between: kept with the rest of the pair so that each loop of a step walks
+    /// one array of states.
+    free: Lanes,
 }
 
 /// The step-mean net pressure (Pa) and voltage (V) of a committed step.
@@ -74,10 +78,10 @@ impl PairNode {
         (w, two_over_dt * (w - self.w) - self.v)
     }
 
-    /// [`Self::advanced`], stored.
+    /// [`Self::advanced`] of the pair's own unloaded response, stored.
     #[inline(always)]
-    fn advance(&mut self, free: Lanes, loads: Loads, two_over_dt: f64) {
-        (self.w, self.v) = self.advanced(free, loads, two_over_dt);
+    fn advance(&mut self, loads: Loads, two_over_dt: f64) {
+        (self.w, self.v) = self.advanced(self.free, loads, two_over_dt);
     }
 
     /// The pair's right-hand side (2D₀)wⁿ + (2M/Δt)vⁿ (see [`PlateStepper::begin_step`]).
@@ -99,9 +103,7 @@ pub struct PlateStepper {
     middle: PairNode,
     pressure_volume: f64,
     voltage_volume: f64,
-    /// The unloaded part of w^{n+1} (see [`Self::begin_step`]).
-    free: Vec<Lanes>,
-    free_middle: Lanes,
+    /// ∫(w^{n+1} − wⁿ)dA of the unloaded part (see [`Self::begin_step`]).
     free_volume: f64,
     /// The loads of a committed step not yet applied to the nodes' state.
     pending: Option<Loads>,
@@ -163,8 +165,6 @@ impl PlateStepper {
             middle: node(d2.1, m2.1, area.1, zp.1, zv.1),
             pressure_volume,
             voltage_volume,
-            free: vec![Lanes::default(); layout.pairs],
-            free_middle: Lanes::default(),
             free_volume: 0.0,
             pending: None,
             lazy: layout.pairs >= LAZY_COMMIT_PAIRS,
@@ -189,15 +189,11 @@ impl PlateStepper {
     /// The committed deflection and velocity of the pairs and of the middle nodes.
     fn committed(&self) -> (impl Iterator<Item = (Lanes, Lanes)> + '_, (Lanes, Lanes)) {
         let (pending, two_over_dt) = (self.pending, self.two_over_dt);
-        let state = move |node: &PairNode, free: Lanes| match pending {
-            Some(loads) => node.advanced(free, loads, two_over_dt),
+        let state = move |node: &PairNode| match pending {
+            Some(loads) => node.advanced(node.free, loads, two_over_dt),
             None => (node.w, node.v),
         };
-        let pairs = self.nodes.iter().zip(&self.free);
-        (
-            pairs.map(move |(node, &free)| state(node, free)),
-            state(&self.middle, self.free_middle),
-        )
+        (self.nodes.iter().map(state), state(&self.middle))
     }
 
     /// Committed deflection at the free nodes (natural order, centre first), m.
@@ -236,12 +232,12 @@ impl PlateStepper {
     pub fn centre_deflection(&self) -> f64 {
         let layout = self.solver.layout();
         let p = layout.top_offset;
-        let (node, free) = match (self.nodes.get(p), self.free.get(p)) {
-            (Some(node), Some(&free)) if layout.middle > 0 => (node, free),
-            _ => (&self.middle, self.free_middle),
+        let node = match self.nodes.get(p) {
+            Some(node) if layout.middle > 0 => node,
+            _ => &self.middle,
         };
         match self.pending {
-            Some(loads) => node.advanced(free, loads, self.two_over_dt).0.top(),
+            Some(loads) => node.advanced(node.free, loads, self.two_over_dt).0.top(),
             None => node.w.top(),
         }
     }
@@ -281,30 +277,29 @@ impl PlateStepper {
             return self.begin_step_reference();
         }
         let two_over_dt = self.two_over_dt;
-        let free = &mut self.free[..];
+        let nodes = &mut self.nodes[..];
+        let keep = |node: &mut PairNode, y| node.free = y;
         let ends = match self.pending.take() {
             Some(loads) => {
-                self.middle.advance(self.free_middle, loads, two_over_dt);
-                self.solver
-                    .forward_with(free, &mut self.nodes, |free, node| {
-                        node.advance(free, loads, two_over_dt);
-                        node.rhs()
-                    })
+                self.middle.advance(loads, two_over_dt);
+                let rhs = |node: &mut PairNode| {
+                    node.advance(loads, two_over_dt);
+                    node.rhs()
+                };
+                self.solver.forward_with(nodes, rhs, keep)
             }
-            None => self
-                .solver
-                .forward_with(free, &mut self.nodes, |_, node| node.rhs()),
+            None => self.solver.forward_with(nodes, |node| node.rhs(), keep),
         };
         let mut middle = self.middle.rhs().to_array();
-        let nodes = &self.nodes[..];
+        let store = |node: &mut PairNode, x| node.free = x - node.w;
         self.solver
-            .backward_with(free, &mut middle, ends, nodes, |x, node| x - node.w);
-        self.free_middle = Lanes::from(middle) - self.middle.w;
+            .backward_with(nodes, &mut middle, ends, |node| node.free, store);
+        self.middle.free = Lanes::from(middle) - self.middle.w;
         let mut volume = Lanes::default();
-        for (node, &f) in nodes.iter().zip(&*free) {
-            volume = volume + node.area * f;
+        for node in &*nodes {
+            volume = volume + node.area * node.free;
         }
-        self.free_volume = (volume + self.middle.area * self.free_middle).sum();
+        self.free_volume = (volume + self.middle.area * self.middle.free).sum();
     }
 
     /// Swept volume at the end of the step for step-mean net pressure `pressure` (Pa)
@@ -345,9 +340,9 @@ impl PlateStepper {
     /// are zero, so its state stays zero).
     fn apply(&mut self, loads: Loads) {
         let two_over_dt = self.two_over_dt;
-        for (node, &free) in self.nodes.iter_mut().zip(&self.free) {
-            node.advance(free, loads, two_over_dt);
+        for node in &mut self.nodes {
+            node.advance(loads, two_over_dt);
         }
-        self.middle.advance(self.free_middle, loads, two_over_dt);
+        self.middle.advance(loads, two_over_dt);
     }
 }

@@ -36,19 +36,16 @@ impl PlateStepper {
     /// [`PlateStepper::begin_step`] as it was: the right-hand side, the plain solve, then
     /// w^{n+1} − wⁿ and its volume in a pass of their own.
     pub(super) fn begin_step_reference(&mut self) {
-        let free = &mut self.free[..];
-        for (f, node) in free.iter_mut().zip(&self.nodes) {
-            *f = node.rhs();
-        }
+        let mut free: Vec<Lanes> = self.nodes.iter().map(|node| node.rhs()).collect();
         let mut middle = self.middle.rhs().to_array();
-        self.solver.solve_in_place_plain(free, &mut middle);
+        self.solver.solve_in_place_plain(&mut free, &mut middle);
         let mut volume = Lanes::default();
-        for (f, node) in free.iter_mut().zip(&self.nodes) {
-            *f = *f - node.w;
-            volume = volume + node.area * *f;
+        for (f, node) in free.iter().zip(&mut self.nodes) {
+            node.free = *f - node.w;
+            volume = volume + node.area * node.free;
         }
-        self.free_middle = Lanes::from(middle) - self.middle.w;
-        self.free_volume = (volume + self.middle.area * self.free_middle).sum();
+        self.middle.free = Lanes::from(middle) - self.middle.w;
+        self.free_volume = (volume + self.middle.area * self.middle.free).sum();
     }
 
     /// [`PlateStepper::commit`] as it was: the state advanced at once.
