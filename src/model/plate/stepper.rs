@@ -61,18 +61,29 @@ struct PairNode {
     free: Lanes,
 }
 
-/// The step-mean net pressure (Pa) and voltage (V) of a committed step.
+/// The step-mean net pressure (Pa) and voltage (V) of a committed step, in both lanes (a
+/// pending commit's are splatted once, not by each `begin_step` that applies them).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Loads {
-    pressure: f64,
-    voltage: f64,
+    pressure: Lanes,
+    voltage: Lanes,
+}
+
+impl Loads {
+    #[inline(always)]
+    fn new(pressure: f64, voltage: f64) -> Loads {
+        Loads {
+            pressure: Lanes::splat(pressure),
+            voltage: Lanes::splat(voltage),
+        }
+    }
 }
 
 impl PairNode {
     /// The state at the end of a step with unloaded response `free` under `loads`
     /// (trapezoidal rule for ẇ = v), `two_over_dt` = 2/Δt.
     #[inline(always)]
-    fn advanced(&self, free: Lanes, loads: Loads, two_over_dt: f64) -> (Lanes, Lanes) {
+    fn advanced(&self, free: Lanes, loads: Loads, two_over_dt: Lanes) -> (Lanes, Lanes) {
         let w =
             free + loads.pressure * self.pressure_response + loads.voltage * self.voltage_response;
         (w, two_over_dt * (w - self.w) - self.v)
@@ -80,7 +91,7 @@ impl PairNode {
 
     /// [`Self::advanced`] of the pair's own unloaded response, stored.
     #[inline(always)]
-    fn advance(&mut self, loads: Loads, two_over_dt: f64) {
+    fn advance(&mut self, loads: Loads, two_over_dt: Lanes) {
         (self.w, self.v) = self.advanced(self.free, loads, two_over_dt);
     }
 
@@ -96,7 +107,8 @@ impl PairNode {
 pub struct PlateStepper {
     plate: Plate,
     dt: f64,
-    two_over_dt: f64,
+    /// 2/Δt in both lanes, splatted once for the run.
+    two_over_dt: Lanes,
     solver: TwistedPenta,
     /// The constants and state of the pairs and of the two middle nodes.
     nodes: Vec<PairNode>,
@@ -160,7 +172,7 @@ impl PlateStepper {
         Ok(PlateStepper {
             plate,
             dt,
-            two_over_dt: 2.0 / dt,
+            two_over_dt: Lanes::splat(2.0 / dt),
             nodes,
             middle: node(d2.1, m2.1, area.1, zp.1, zv.1),
             pressure_volume,
@@ -295,8 +307,16 @@ impl PlateStepper {
         self.solver
             .backward_with(nodes, &mut middle, ends, |node| node.free, store);
         self.middle.free = Lanes::from(middle) - self.middle.w;
+        // Two pairs an iteration and the odd one by a branch, summed in pair order: a plain
+        // loop was compiled with a remainder loop ahead of the unrolled one, whose set-up
+        // cost more than it saved at these lengths.
+        let (pairs, odd) = nodes.as_chunks::<2>();
         let mut volume = Lanes::default();
-        for node in &*nodes {
+        for [a, b] in pairs {
+            volume = (volume + a.area * a.free) + b.area * b.free;
+        }
+        // `if let`: a loop over the zero or one left would be compiled as a loop.
+        if let [node] = odd {
             volume = volume + node.area * node.free;
         }
         self.free_volume = (volume + self.middle.area * self.middle.free).sum();
@@ -324,7 +344,7 @@ impl PlateStepper {
         if let Some(loads) = self.pending.take() {
             self.apply(loads);
         }
-        let loads = Loads { pressure, voltage };
+        let loads = Loads::new(pressure, voltage);
         if self.lazy {
             self.pending = Some(loads);
         } else {
@@ -332,7 +352,7 @@ impl PlateStepper {
         }
         // The same trapezoidal identity holds for the linear functional ∫(·)dA.
         let volume = self.trial_swept_volume(pressure, voltage);
-        self.volume_rate = self.two_over_dt * (volume - self.volume) - self.volume_rate;
+        self.volume_rate = self.two_over_dt.top() * (volume - self.volume) - self.volume_rate;
         self.volume = volume;
     }
 
@@ -340,7 +360,13 @@ impl PlateStepper {
     /// are zero, so its state stays zero).
     fn apply(&mut self, loads: Loads) {
         let two_over_dt = self.two_over_dt;
-        for node in &mut self.nodes {
+        // Two pairs an iteration: half the loop control.
+        let (pairs, odd) = self.nodes.as_chunks_mut::<2>();
+        for [a, b] in pairs {
+            a.advance(loads, two_over_dt);
+            b.advance(loads, two_over_dt);
+        }
+        if let [node] = odd {
             node.advance(loads, two_over_dt);
         }
         self.middle.advance(loads, two_over_dt);

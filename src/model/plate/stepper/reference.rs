@@ -50,9 +50,9 @@ impl PlateStepper {
 
     /// [`PlateStepper::commit`] as it was: the state advanced at once.
     pub(super) fn commit_reference(&mut self, pressure: f64, voltage: f64) {
-        self.apply(Loads { pressure, voltage });
+        self.apply(Loads::new(pressure, voltage));
         let volume = self.trial_swept_volume(pressure, voltage);
-        self.volume_rate = self.two_over_dt * (volume - self.volume) - self.volume_rate;
+        self.volume_rate = self.two_over_dt.top() * (volume - self.volume) - self.volume_rate;
         self.volume = volume;
     }
 }
