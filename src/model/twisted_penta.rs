@@ -205,8 +205,10 @@ impl TwistedPenta {
     /// bit for bit. The values live in the states rather than in a slice of their own so
     /// that the loop walks two arrays (factors and states), one pointer fewer to advance.
     ///
-    /// Unrolled by two pairs, so that the recurrence's two carried values trade places by
-    /// renaming instead of two register copies a pair, with half the loop overhead.
+    /// Unrolled by three pairs: each pair's value accumulates in a register of its own (SSE2
+    /// has no three-operand subtraction), so the recurrence's registers rotate through a
+    /// cycle of three, and with three pairs an iteration they come back to their places
+    /// without copies (by two, two copies an iteration remained).
     #[inline(always)]
     pub fn forward_with<S>(
         &self,
@@ -216,22 +218,24 @@ impl TwistedPenta {
     ) -> ForwardEnds {
         let factors = &self.factors[..];
         let states = &mut states[..factors.len()];
-        let (f2, f_rest) = factors.as_chunks::<2>();
-        let (s2, s_rest) = states.as_chunks_mut::<2>();
+        let (f3, f_rest) = factors.as_chunks::<3>();
+        let (s3, s_rest) = states.as_chunks_mut::<3>();
         // y_p = b_p − F2_p y_{p−2} − F1_p y_{p−1}, the newer term subtracted last so that
         // the older one does not wait for it.
         let (mut older, mut newer) = (Lanes::default(), Lanes::default());
-        for (f, [s0, s1]) in f2.iter().zip(s2.iter_mut()) {
-            let first = (rhs(s0) - f[0].forward2 * older) - f[0].forward1 * newer;
-            keep(s0, first);
-            let second = (rhs(s1) - f[1].forward2 * newer) - f[1].forward1 * first;
-            keep(s1, second);
-            (older, newer) = (first, second);
-        }
-        for (f, s) in f_rest.iter().zip(s_rest.iter_mut()) {
+        let mut pair = |f: &PairFactors, s: &mut S, older: Lanes, newer: Lanes| {
             let value = (rhs(s) - f.forward2 * older) - f.forward1 * newer;
             keep(s, value);
-            (older, newer) = (newer, value);
+            value
+        };
+        for ([f0, f1, f2], [s0, s1, s2]) in f3.iter().zip(s3.iter_mut()) {
+            let first = pair(f0, s0, older, newer);
+            let second = pair(f1, s1, newer, first);
+            let third = pair(f2, s2, first, second);
+            (older, newer) = (second, third);
+        }
+        for (f, s) in f_rest.iter().zip(s_rest.iter_mut()) {
+            (older, newer) = (newer, pair(f, s, older, newer));
         }
         ForwardEnds { older, newer }
     }
@@ -239,8 +243,9 @@ impl TwistedPenta {
     /// The middle pair and the backward substitution after [`Self::forward_with`]: `middle`
     /// holds the middle rows' right-hand sides and gets their solution [x_k, x_{k+1}]; each
     /// pair's eliminated value is read from its state by `load`, and `store` gets the state
-    /// and the pair's solution, which itself stays in the recurrence. Unrolled by two pairs
-    /// like the forward pass.
+    /// and the pair's solution, which itself stays in the recurrence. Unrolled by two pairs,
+    /// for half the loop overhead: a caller's `store` that offsets the solution needs a copy
+    /// of it anyway, so by three the recurrence would save no copies here.
     #[inline(always)]
     pub fn backward_with<S>(
         &self,
