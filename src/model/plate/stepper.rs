@@ -340,13 +340,13 @@ impl PlateStepper {
         if self.reference {
             return self.commit_reference(pressure, voltage);
         }
-        // A second commit without a step between them applies the first one now.
-        if let Some(loads) = self.pending.take() {
-            self.apply(loads);
-        }
         let loads = Loads::new(pressure, voltage);
         if self.lazy {
-            self.pending = Some(loads);
+            // A second commit without a step between them applies the first one now (an
+            // eager grid never has one pending).
+            if let Some(first) = self.pending.replace(loads) {
+                self.apply(first);
+            }
         } else {
             self.apply(loads);
         }
