@@ -193,86 +193,39 @@ impl TwistedPenta {
     /// and their solution on exit; `middle` holds the middle rows' right-hand sides and
     /// gets their solution [x_k, x_{k+1}].
     pub fn solve_in_place(&self, x: &mut [Lanes], middle: &mut [f64; 2]) {
-        let ends = self.forward_with(x, |b| *b, |x, y| *x = y);
-        self.backward_with(x, middle, ends, |x| *x, |x, value| *x = value);
+        fn itself(x: &mut Lanes) -> &mut Lanes {
+            x
+        }
+        self.solve_with(x, middle, |b| *b, itself, |x, value| *x = value);
     }
 
-    /// The forward substitution of a solve over per-pair states (at least P of them) that
-    /// hold the pairs' values: `rhs` forms a pair's right-hand side as the pass reaches it
-    /// (and may update the state), so that a caller's right-hand side costs no pass of its
-    /// own, and `keep` stores the eliminated value in the state; the returned last two of
-    /// them go to [`Self::backward_with`]. The same arithmetic as [`Self::solve_in_place`],
-    /// bit for bit. The values live in the states rather than in a slice of their own so
-    /// that the loop walks two arrays (factors and states), one pointer fewer to advance.
+    /// A solve over per-pair states (at least P of them), the same arithmetic as
+    /// [`Self::solve_in_place`] bit for bit: `rhs` forms a pair's right-hand side as the
+    /// forward substitution reaches it (and may update the state), so that a caller's
+    /// right-hand side costs no pass of its own; `slot` is the state's place for the
+    /// eliminated value between the passes; `store` gets the state and the pair's solution,
+    /// which itself stays in the recurrence. `middle` holds the middle rows' right-hand sides
+    /// and gets their solution [x_k, x_{k+1}].
     ///
-    /// Unrolled by three pairs: each pair's value accumulates in a register of its own (SSE2
-    /// has no three-operand subtraction), so the recurrence's registers rotate through a
-    /// cycle of three, and with three pairs an iteration they come back to their places
-    /// without copies (by two, two copies an iteration remained).
+    /// The values live in the states rather than in a slice of their own so that each loop
+    /// walks two arrays (factors and states), one pointer fewer to advance; both passes share
+    /// one split of the arrays into triples of pairs (below).
     #[inline(always)]
-    pub fn forward_with<S>(
+    pub fn solve_with<S>(
         &self,
         states: &mut [S],
-        mut rhs: impl FnMut(&mut S) -> Lanes,
-        mut keep: impl FnMut(&mut S, Lanes),
-    ) -> ForwardEnds {
+        middle: &mut [f64; 2],
+        rhs: impl FnMut(&mut S) -> Lanes,
+        slot: impl Fn(&mut S) -> &mut Lanes,
+        store: impl FnMut(&mut S, Lanes),
+    ) {
         let factors = &self.factors[..];
         let states = &mut states[..factors.len()];
         let (f3, f_rest) = factors.as_chunks::<3>();
         let (s3, s_rest) = states.as_chunks_mut::<3>();
-        // y_p = b_p − F2_p y_{p−2} − F1_p y_{p−1}, the newer term subtracted last so that
-        // the older one does not wait for it.
-        let (mut older, mut newer) = (Lanes::default(), Lanes::default());
-        let mut pair = |f: &PairFactors, s: &mut S, older: Lanes, newer: Lanes| {
-            let value = (rhs(s) - f.forward2 * older) - f.forward1 * newer;
-            keep(s, value);
-            value
-        };
-        for ([f0, f1, f2], [s0, s1, s2]) in f3.iter().zip(s3.iter_mut()) {
-            let first = pair(f0, s0, older, newer);
-            let second = pair(f1, s1, newer, first);
-            let third = pair(f2, s2, first, second);
-            (older, newer) = (second, third);
-        }
-        for (f, s) in f_rest.iter().zip(s_rest.iter_mut()) {
-            (older, newer) = (newer, pair(f, s, older, newer));
-        }
-        ForwardEnds { older, newer }
-    }
-
-    /// The middle pair and the backward substitution after [`Self::forward_with`]: `middle`
-    /// holds the middle rows' right-hand sides and gets their solution [x_k, x_{k+1}]; each
-    /// pair's eliminated value is read from its state by `load`, and `store` gets the state
-    /// and the pair's solution, which itself stays in the recurrence. Unrolled by two pairs,
-    /// for half the loop overhead: a caller's `store` that offsets the solution needs a copy
-    /// of it anyway, so by three the recurrence would save no copies here.
-    #[inline(always)]
-    pub fn backward_with<S>(
-        &self,
-        states: &mut [S],
-        middle: &mut [f64; 2],
-        ends: ForwardEnds,
-        load: impl Fn(&S) -> Lanes,
-        mut store: impl FnMut(&mut S, Lanes),
-    ) {
-        let factors = &self.factors[..];
-        let states = &mut states[..factors.len()];
-        let (mut next, mut after) = self.solve_middle(middle, ends);
-        let (f2, f_rest) = factors.as_chunks::<2>();
-        let (s2, s_rest) = states.as_chunks_mut::<2>();
-        // The odd pair (if any) is the one next to the middle: first on the way out.
-        for (f, s) in f_rest.iter().zip(s_rest.iter_mut()) {
-            let value = (load(s) * f.inv_pivot - f.back2 * after) - f.back1 * next;
-            store(s, value);
-            (after, next) = (next, value);
-        }
-        for (f, [s0, s1]) in f2.iter().zip(s2.iter_mut()).rev() {
-            let second = (load(s1) * f[1].inv_pivot - f[1].back2 * after) - f[1].back1 * next;
-            let first = (load(s0) * f[0].inv_pivot - f[0].back2 * next) - f[0].back1 * second;
-            store(s1, second);
-            store(s0, first);
-            (after, next) = (second, first);
-        }
+        let ends = forward((f3, f_rest), (s3, s_rest), rhs, &slot);
+        let start = self.solve_middle(middle, ends);
+        backward((f3, f_rest), (s3, s_rest), start, &slot, store);
     }
 
     /// The middle pair after the forward substitution: `middle` holds the middle rows'
@@ -312,10 +265,72 @@ impl TwistedPenta {
     }
 }
 
-/// The last two eliminated pairs of a forward substitution ([`TwistedPenta::forward_with`]),
-/// on which the middle rows depend.
+/// The forward substitution of [`TwistedPenta::solve_with`] over the pairs split into
+/// triples and the rest (the pairs next to the middle); returns the last two eliminated
+/// values, on which the middle rows depend.
+///
+/// Unrolled by three pairs: each pair's value accumulates in a register of its own (SSE2
+/// has no three-operand subtraction), so the recurrence's registers rotate through a cycle
+/// of three, and with three pairs an iteration they come back to their places without
+/// copies (by two, two copies an iteration remained).
+#[inline(always)]
+fn forward<S>(
+    (f3, f_rest): (&[[PairFactors; 3]], &[PairFactors]),
+    (s3, s_rest): (&mut [[S; 3]], &mut [S]),
+    mut rhs: impl FnMut(&mut S) -> Lanes,
+    slot: &impl Fn(&mut S) -> &mut Lanes,
+) -> ForwardEnds {
+    // y_p = b_p − F2_p y_{p−2} − F1_p y_{p−1}, the newer term subtracted last so that the
+    // older one does not wait for it.
+    let mut pair = |f: &PairFactors, s: &mut S, older: Lanes, newer: Lanes| {
+        let value = (rhs(s) - f.forward2 * older) - f.forward1 * newer;
+        *slot(s) = value;
+        value
+    };
+    let (mut older, mut newer) = (Lanes::default(), Lanes::default());
+    for ([f0, f1, f2], [s0, s1, s2]) in f3.iter().zip(s3.iter_mut()) {
+        let first = pair(f0, s0, older, newer);
+        let second = pair(f1, s1, newer, first);
+        let third = pair(f2, s2, first, second);
+        (older, newer) = (second, third);
+    }
+    for (f, s) in f_rest.iter().zip(s_rest.iter_mut()) {
+        (older, newer) = (newer, pair(f, s, older, newer));
+    }
+    ForwardEnds { older, newer }
+}
+
+/// The backward substitution of [`TwistedPenta::solve_with`] from the middle rows'
+/// solution outwards (`start`: the next row and the one after, per lane), over the split of
+/// [`forward`]: the rest first, then the triples, each in reverse.
+#[inline(always)]
+fn backward<S>(
+    (f3, f_rest): (&[[PairFactors; 3]], &[PairFactors]),
+    (s3, s_rest): (&mut [[S; 3]], &mut [S]),
+    (mut next, mut after): (Lanes, Lanes),
+    slot: &impl Fn(&mut S) -> &mut Lanes,
+    mut store: impl FnMut(&mut S, Lanes),
+) {
+    let mut pair = |f: &PairFactors, s: &mut S, after: Lanes, next: Lanes| {
+        let value = (*slot(s) * f.inv_pivot - f.back2 * after) - f.back1 * next;
+        store(s, value);
+        value
+    };
+    for (f, s) in f_rest.iter().zip(s_rest.iter_mut()).rev() {
+        (after, next) = (next, pair(f, s, after, next));
+    }
+    for ([f0, f1, f2], [s0, s1, s2]) in f3.iter().zip(s3.iter_mut()).rev() {
+        let third = pair(f2, s2, after, next);
+        let second = pair(f1, s1, next, third);
+        let first = pair(f0, s0, third, second);
+        (after, next) = (second, first);
+    }
+}
+
+/// The last two eliminated pairs of a forward substitution ([`forward`]), on which the
+/// middle rows depend.
 #[derive(Debug, Clone, Copy)]
-pub struct ForwardEnds {
+struct ForwardEnds {
     older: Lanes,
     newer: Lanes,
 }
@@ -367,20 +382,15 @@ mod tests {
             let mut states: Vec<(Lanes, Lanes)> =
                 pairs.iter().map(|&b| (Lanes::default(), b)).collect();
             let mut middle_from = middle;
-            let ends = t.forward_with(
+            t.solve_with(
                 &mut states,
+                &mut middle_from,
                 |(_, b)| {
                     let rhs = *b;
                     *b = rhs + Lanes::splat(1.0);
                     rhs
                 },
-                |(x, _), y| *x = y,
-            );
-            t.backward_with(
-                &mut states,
-                &mut middle_from,
-                ends,
-                |&(x, _)| x,
+                |(x, _): &mut (Lanes, Lanes)| -> &mut Lanes { x },
                 |(x, s), value| *x = value - *s,
             );
             let (mut plain, mut middle_plain) = (pairs.clone(), middle);
@@ -389,7 +399,7 @@ mod tests {
             assert_eq!(plain, pairs, "n = {n}: the unrolled solve is the plain one");
             assert_eq!(middle_plain, middle, "n = {n}");
             for (p, (f, s)) in pairs.iter().zip(&states) {
-                assert_eq!(*f, *p - *s, "n = {n}: forward_with/backward_with");
+                assert_eq!(*f, *p - *s, "n = {n}: solve_with");
             }
             assert_eq!(middle_from, middle, "n = {n}");
             for (p, v) in pairs.iter().enumerate() {

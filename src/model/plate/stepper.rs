@@ -95,6 +95,12 @@ impl PairNode {
         (self.w, self.v) = self.advanced(self.free, loads, two_over_dt);
     }
 
+    /// The pair's place for the solve's values ([`TwistedPenta::solve_with`]).
+    #[inline(always)]
+    fn free_mut(&mut self) -> &mut Lanes {
+        &mut self.free
+    }
+
     /// The pair's right-hand side (2D₀)wⁿ + (2M/Δt)vⁿ (see [`PlateStepper::begin_step`]).
     #[inline(always)]
     fn rhs(&self) -> Lanes {
@@ -290,22 +296,25 @@ impl PlateStepper {
         }
         let two_over_dt = self.two_over_dt;
         let nodes = &mut self.nodes[..];
-        let keep = |node: &mut PairNode, y| node.free = y;
-        let ends = match self.pending.take() {
+        let slot = PairNode::free_mut;
+        let store = |node: &mut PairNode, x| node.free = x - node.w;
+        let mut middle;
+        match self.pending.take() {
             Some(loads) => {
                 self.middle.advance(loads, two_over_dt);
+                middle = self.middle.rhs().to_array();
                 let rhs = |node: &mut PairNode| {
                     node.advance(loads, two_over_dt);
                     node.rhs()
                 };
-                self.solver.forward_with(nodes, rhs, keep)
+                self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
             }
-            None => self.solver.forward_with(nodes, |node| node.rhs(), keep),
-        };
-        let mut middle = self.middle.rhs().to_array();
-        let store = |node: &mut PairNode, x| node.free = x - node.w;
-        self.solver
-            .backward_with(nodes, &mut middle, ends, |node| node.free, store);
+            None => {
+                middle = self.middle.rhs().to_array();
+                let rhs = |node: &mut PairNode| node.rhs();
+                self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
+            }
+        }
         self.middle.free = Lanes::from(middle) - self.middle.w;
         // Two pairs an iteration and the odd one by a branch, summed in pair order: a plain
         // loop was compiled with a remainder loop ahead of the unrolled one, whose set-up

@@ -3,9 +3,9 @@
 //! w^{n+1} − wⁿ in a third (after the solve, plain loops); now, on grids of
 //! [`super::LAZY_COMMIT_PAIRS`] pairs or more, the commit is applied as the next forward
 //! substitution reaches each pair, on every grid the offset by wⁿ is stored by the backward
-//! substitution, and the substitutions are unrolled (by three pairs and two). The
-//! arithmetic is the same, so this module's tests hold coupled, vacuum and ring-down runs of
-//! both to the last bit at every step, with eager and lazy commits.
+//! substitution, and both substitutions are unrolled by three pairs. The arithmetic is the
+//! same, so this module's tests hold coupled, vacuum and ring-down runs of both to the last
+//! bit at every step, with eager and lazy commits.
 //!
 //! A stepper uses the oracle when it is built inside [`with_reference`] (a thread-local
 //! request, so that an [`crate::model::actuator::Actuator`] built there gets one without a
