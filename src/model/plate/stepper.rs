@@ -299,8 +299,11 @@ impl PlateStepper {
         let slot = PairNode::free_mut;
         let store = |node: &mut PairNode, x| node.free = x - node.w;
         let mut middle;
-        match self.pending.take() {
+        match self.pending {
             Some(loads) => {
+                // Cleared here, not by a `take` before the match: the eager path then neither
+                // writes the option nor loads the loads.
+                self.pending = None;
                 self.middle.advance(loads, two_over_dt);
                 middle = self.middle.rhs().to_array();
                 let rhs = |node: &mut PairNode| {
