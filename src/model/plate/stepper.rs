@@ -55,29 +55,50 @@ struct PairNode {
     /// Deflection and velocity.
     w: Lanes,
     v: Lanes,
+    /// The unloaded part of w^{n+1} (see [`PlateStepper::begin_step`]), and the solve's
+    /// values in between: kept with the rest of the pair so that each loop of a step walks
+    /// one array of states.
+    free: Lanes,
 }
 
-/// The step-mean net pressure (Pa) and voltage (V) of a committed step.
+/// The step-mean net pressure (Pa) and voltage (V) of a committed step, in both lanes (a
+/// pending commit's are splatted once, not by each `begin_step` that applies them).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Loads {
-    pressure: f64,
-    voltage: f64,
+    pressure: Lanes,
+    voltage: Lanes,
+}
+
+impl Loads {
+    #[inline(always)]
+    fn new(pressure: f64, voltage: f64) -> Loads {
+        Loads {
+            pressure: Lanes::splat(pressure),
+            voltage: Lanes::splat(voltage),
+        }
+    }
 }
 
 impl PairNode {
     /// The state at the end of a step with unloaded response `free` under `loads`
     /// (trapezoidal rule for ẇ = v), `two_over_dt` = 2/Δt.
     #[inline(always)]
-    fn advanced(&self, free: Lanes, loads: Loads, two_over_dt: f64) -> (Lanes, Lanes) {
+    fn advanced(&self, free: Lanes, loads: Loads, two_over_dt: Lanes) -> (Lanes, Lanes) {
         let w =
             free + loads.pressure * self.pressure_response + loads.voltage * self.voltage_response;
         (w, two_over_dt * (w - self.w) - self.v)
     }
 
-    /// [`Self::advanced`], stored.
+    /// [`Self::advanced`] of the pair's own unloaded response, stored.
     #[inline(always)]
-    fn advance(&mut self, free: Lanes, loads: Loads, two_over_dt: f64) {
-        (self.w, self.v) = self.advanced(free, loads, two_over_dt);
+    fn advance(&mut self, loads: Loads, two_over_dt: Lanes) {
+        (self.w, self.v) = self.advanced(self.free, loads, two_over_dt);
+    }
+
+    /// The pair's place for the solve's values ([`TwistedPenta::solve_with`]).
+    #[inline(always)]
+    fn free_mut(&mut self) -> &mut Lanes {
+        &mut self.free
     }
 
     /// The pair's right-hand side (2D₀)wⁿ + (2M/Δt)vⁿ (see [`PlateStepper::begin_step`]).
@@ -92,16 +113,15 @@ impl PairNode {
 pub struct PlateStepper {
     plate: Plate,
     dt: f64,
-    two_over_dt: f64,
+    /// 2/Δt in both lanes, splatted once for the run.
+    two_over_dt: Lanes,
     solver: TwistedPenta,
     /// The constants and state of the pairs and of the two middle nodes.
     nodes: Vec<PairNode>,
     middle: PairNode,
     pressure_volume: f64,
     voltage_volume: f64,
-    /// The unloaded part of w^{n+1} (see [`Self::begin_step`]).
-    free: Vec<Lanes>,
-    free_middle: Lanes,
+    /// ∫(w^{n+1} − wⁿ)dA of the unloaded part (see [`Self::begin_step`]).
     free_volume: f64,
     /// The loads of a committed step not yet applied to the nodes' state.
     pending: Option<Loads>,
@@ -158,13 +178,11 @@ impl PlateStepper {
         Ok(PlateStepper {
             plate,
             dt,
-            two_over_dt: 2.0 / dt,
+            two_over_dt: Lanes::splat(2.0 / dt),
             nodes,
             middle: node(d2.1, m2.1, area.1, zp.1, zv.1),
             pressure_volume,
             voltage_volume,
-            free: vec![Lanes::default(); layout.pairs],
-            free_middle: Lanes::default(),
             free_volume: 0.0,
             pending: None,
             lazy: layout.pairs >= LAZY_COMMIT_PAIRS,
@@ -189,15 +207,11 @@ impl PlateStepper {
     /// The committed deflection and velocity of the pairs and of the middle nodes.
     fn committed(&self) -> (impl Iterator<Item = (Lanes, Lanes)> + '_, (Lanes, Lanes)) {
         let (pending, two_over_dt) = (self.pending, self.two_over_dt);
-        let state = move |node: &PairNode, free: Lanes| match pending {
-            Some(loads) => node.advanced(free, loads, two_over_dt),
+        let state = move |node: &PairNode| match pending {
+            Some(loads) => node.advanced(node.free, loads, two_over_dt),
             None => (node.w, node.v),
         };
-        let pairs = self.nodes.iter().zip(&self.free);
-        (
-            pairs.map(move |(node, &free)| state(node, free)),
-            state(&self.middle, self.free_middle),
-        )
+        (self.nodes.iter().map(state), state(&self.middle))
     }
 
     /// Committed deflection at the free nodes (natural order, centre first), m.
@@ -236,12 +250,12 @@ impl PlateStepper {
     pub fn centre_deflection(&self) -> f64 {
         let layout = self.solver.layout();
         let p = layout.top_offset;
-        let (node, free) = match (self.nodes.get(p), self.free.get(p)) {
-            (Some(node), Some(&free)) if layout.middle > 0 => (node, free),
-            _ => (&self.middle, self.free_middle),
+        let node = match self.nodes.get(p) {
+            Some(node) if layout.middle > 0 => node,
+            _ => &self.middle,
         };
         match self.pending {
-            Some(loads) => node.advanced(free, loads, self.two_over_dt).0.top(),
+            Some(loads) => node.advanced(node.free, loads, self.two_over_dt).0.top(),
             None => node.w.top(),
         }
     }
@@ -281,30 +295,43 @@ impl PlateStepper {
             return self.begin_step_reference();
         }
         let two_over_dt = self.two_over_dt;
-        let free = &mut self.free[..];
-        let ends = match self.pending.take() {
+        let nodes = &mut self.nodes[..];
+        let slot = PairNode::free_mut;
+        let store = |node: &mut PairNode, x| node.free = x - node.w;
+        let mut middle;
+        match self.pending {
             Some(loads) => {
-                self.middle.advance(self.free_middle, loads, two_over_dt);
-                self.solver
-                    .forward_with(free, &mut self.nodes, |free, node| {
-                        node.advance(free, loads, two_over_dt);
-                        node.rhs()
-                    })
+                // Cleared here, not by a `take` before the match: the eager path then neither
+                // writes the option nor loads the loads.
+                self.pending = None;
+                self.middle.advance(loads, two_over_dt);
+                middle = self.middle.rhs().to_array();
+                let rhs = |node: &mut PairNode| {
+                    node.advance(loads, two_over_dt);
+                    node.rhs()
+                };
+                self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
             }
-            None => self
-                .solver
-                .forward_with(free, &mut self.nodes, |_, node| node.rhs()),
-        };
-        let mut middle = self.middle.rhs().to_array();
-        let nodes = &self.nodes[..];
-        self.solver
-            .backward_with(free, &mut middle, ends, nodes, |x, node| x - node.w);
-        self.free_middle = Lanes::from(middle) - self.middle.w;
-        let mut volume = Lanes::default();
-        for (node, &f) in nodes.iter().zip(&*free) {
-            volume = volume + node.area * f;
+            None => {
+                middle = self.middle.rhs().to_array();
+                let rhs = |node: &mut PairNode| node.rhs();
+                self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
+            }
         }
-        self.free_volume = (volume + self.middle.area * self.free_middle).sum();
+        self.middle.free = Lanes::from(middle) - self.middle.w;
+        // Two pairs an iteration and the odd one by a branch, summed in pair order: a plain
+        // loop was compiled with a remainder loop ahead of the unrolled one, whose set-up
+        // cost more than it saved at these lengths.
+        let (pairs, odd) = nodes.as_chunks::<2>();
+        let mut volume = Lanes::default();
+        for [a, b] in pairs {
+            volume = (volume + a.area * a.free) + b.area * b.free;
+        }
+        // `if let`: a loop over the zero or one left would be compiled as a loop.
+        if let [node] = odd {
+            volume = volume + node.area * node.free;
+        }
+        self.free_volume = (volume + self.middle.area * self.middle.free).sum();
     }
 
     /// Swept volume at the end of the step for step-mean net pressure `pressure` (Pa)
@@ -325,19 +352,19 @@ impl PlateStepper {
         if self.reference {
             return self.commit_reference(pressure, voltage);
         }
-        // A second commit without a step between them applies the first one now.
-        if let Some(loads) = self.pending.take() {
-            self.apply(loads);
-        }
-        let loads = Loads { pressure, voltage };
+        let loads = Loads::new(pressure, voltage);
         if self.lazy {
-            self.pending = Some(loads);
+            // A second commit without a step between them applies the first one now (an
+            // eager grid never has one pending).
+            if let Some(first) = self.pending.replace(loads) {
+                self.apply(first);
+            }
         } else {
             self.apply(loads);
         }
         // The same trapezoidal identity holds for the linear functional ∫(·)dA.
         let volume = self.trial_swept_volume(pressure, voltage);
-        self.volume_rate = self.two_over_dt * (volume - self.volume) - self.volume_rate;
+        self.volume_rate = self.two_over_dt.top() * (volume - self.volume) - self.volume_rate;
         self.volume = volume;
     }
 
@@ -345,9 +372,15 @@ impl PlateStepper {
     /// are zero, so its state stays zero).
     fn apply(&mut self, loads: Loads) {
         let two_over_dt = self.two_over_dt;
-        for (node, &free) in self.nodes.iter_mut().zip(&self.free) {
-            node.advance(free, loads, two_over_dt);
+        // Two pairs an iteration: half the loop control.
+        let (pairs, odd) = self.nodes.as_chunks_mut::<2>();
+        for [a, b] in pairs {
+            a.advance(loads, two_over_dt);
+            b.advance(loads, two_over_dt);
         }
-        self.middle.advance(self.free_middle, loads, two_over_dt);
+        if let [node] = odd {
+            node.advance(loads, two_over_dt);
+        }
+        self.middle.advance(loads, two_over_dt);
     }
 }

@@ -3,7 +3,7 @@
 //! w^{n+1} − wⁿ in a third (after the solve, plain loops); now, on grids of
 //! [`super::LAZY_COMMIT_PAIRS`] pairs or more, the commit is applied as the next forward
 //! substitution reaches each pair, on every grid the offset by wⁿ is stored by the backward
-//! substitution, and both substitutions are unrolled by two pairs. The arithmetic is the
+//! substitution, and both substitutions are unrolled by three pairs. The arithmetic is the
 //! same, so this module's tests hold coupled, vacuum and ring-down runs of both to the last
 //! bit at every step, with eager and lazy commits.
 //!
@@ -36,26 +36,23 @@ impl PlateStepper {
     /// [`PlateStepper::begin_step`] as it was: the right-hand side, the plain solve, then
     /// w^{n+1} − wⁿ and its volume in a pass of their own.
     pub(super) fn begin_step_reference(&mut self) {
-        let free = &mut self.free[..];
-        for (f, node) in free.iter_mut().zip(&self.nodes) {
-            *f = node.rhs();
-        }
+        let mut free: Vec<Lanes> = self.nodes.iter().map(|node| node.rhs()).collect();
         let mut middle = self.middle.rhs().to_array();
-        self.solver.solve_in_place_plain(free, &mut middle);
+        self.solver.solve_in_place_plain(&mut free, &mut middle);
         let mut volume = Lanes::default();
-        for (f, node) in free.iter_mut().zip(&self.nodes) {
-            *f = *f - node.w;
-            volume = volume + node.area * *f;
+        for (f, node) in free.iter().zip(&mut self.nodes) {
+            node.free = *f - node.w;
+            volume = volume + node.area * node.free;
         }
-        self.free_middle = Lanes::from(middle) - self.middle.w;
-        self.free_volume = (volume + self.middle.area * self.free_middle).sum();
+        self.middle.free = Lanes::from(middle) - self.middle.w;
+        self.free_volume = (volume + self.middle.area * self.middle.free).sum();
     }
 
     /// [`PlateStepper::commit`] as it was: the state advanced at once.
     pub(super) fn commit_reference(&mut self, pressure: f64, voltage: f64) {
-        self.apply(Loads { pressure, voltage });
+        self.apply(Loads::new(pressure, voltage));
         let volume = self.trial_swept_volume(pressure, voltage);
-        self.volume_rate = self.two_over_dt * (volume - self.volume) - self.volume_rate;
+        self.volume_rate = self.two_over_dt.top() * (volume - self.volume) - self.volume_rate;
         self.volume = volume;
     }
 }
