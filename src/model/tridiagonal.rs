@@ -266,8 +266,11 @@ impl Twisted {
         // chain (one multiply-subtract) and the adjoint's (the same, a pair behind) run
         // beside it.
         let mut sweep = Sweep::default();
-        // Whole runs as chunks of exactly `RUN` pairs, so that their inner loop has a known
-        // trip count (unrolled, no loop control a pair), then the pairs left over.
+        // Whole runs as chunks of exactly `RUN` pairs, whose length the compiler knows, then
+        // the pairs left over: fewer instructions than `chunks_mut`'s chunks of any length
+        // (2 556 → 2 490 a coupled step at N = 20, with the rows read as one zip in
+        // `orifice::step`), the same
+        // arithmetic. The inner loop stays a loop; it is not unrolled.
         let (mut factor_runs, mut x_runs) =
             (factors.chunks_exact_mut(RUN), x.chunks_exact_mut(RUN));
         for (factors, x) in (&mut factor_runs).zip(&mut x_runs) {
