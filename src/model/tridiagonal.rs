@@ -269,8 +269,8 @@ impl Twisted {
         // Whole runs as chunks of exactly `RUN` pairs, whose length the compiler knows, then
         // the pairs left over: fewer instructions than `chunks_mut`'s chunks of any length
         // (2 556 → 2 490 a coupled step at N = 20, with the rows read as one zip in
-        // `orifice::step`), the same
-        // arithmetic. The inner loop stays a loop; it is not unrolled.
+        // `orifice::step`), the same arithmetic. The inner loop stays a loop; it is not
+        // unrolled.
         let (mut factor_runs, mut x_runs) =
             (factors.chunks_exact_mut(RUN), x.chunks_exact_mut(RUN));
         for (factors, x) in (&mut factor_runs).zip(&mut x_runs) {
