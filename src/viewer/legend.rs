@@ -1,6 +1,9 @@
 //! Where the viewer puts a panel's legend: the corner of the plot whose legend box would
 //! hide the fewest data points (egui_plot's default, the upper right, sits over the
-//! Pareto fronts and the decaying responses, which run into that corner).
+//! Pareto fronts and the decaying responses, which run into that corner), and the text
+//! size: a legend with many entries in egui's body text can cover data in every corner of
+//! a small plot (Fig. 6 b, twelve entries in a third of the window), and then its small
+//! text is used where that uncovers data.
 //!
 //! The PNG renderer makes the same choice in pixels ([`crate::plot`]'s legend placement,
 //! eight candidate positions); egui_plot offers the four corners, and the box's size is
@@ -9,22 +12,55 @@
 use super::plot::to_plot;
 use crate::figure::{Panel, SeriesStyle};
 use crate::plot::scale::AxisScale;
+use egui::TextStyle;
 use egui_plot::Corner;
 
-/// Approximate legend geometry in points (egui's default body text, measured on a
-/// screenshot of the viewer): row height, width
-/// per character of the longest label, and the swatch and margins around it.
-const ROW_HEIGHT: f64 = 19.0;
-const CHAR_WIDTH: f64 = 5.5;
-const BOX_PADDING: f64 = 40.0;
+/// Approximate legend geometry in points for egui's default body text (measured on a
+/// screenshot of the viewer): row height, width per character of the longest label, and
+/// the swatch and margins around it.
+const BODY: LegendMetrics = LegendMetrics {
+    row_height: 19.0,
+    char_width: 5.5,
+    box_padding: 40.0,
+};
+/// The same for egui's small text (9 points against the body's 12.5, so the body's
+/// metrics scaled by 9/12.5; the swatch shrinks with the row).
+const SMALL: LegendMetrics = LegendMetrics {
+    row_height: 19.0 * 0.72,
+    char_width: 5.5 * 0.72,
+    box_padding: 40.0 * 0.72,
+};
 /// Points interpolated on each segment of a line series, so that a line crossing a corner
 /// with no data point inside it still counts there.
 const POINTS_PER_SEGMENT: usize = 4;
 
+/// A legend's size as a function of its labels, in points.
+#[derive(Debug, Clone, Copy)]
+struct LegendMetrics {
+    row_height: f64,
+    char_width: f64,
+    box_padding: f64,
+}
+
+/// Where a panel's legend goes and in which text style.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegendPlacement {
+    /// The corner of the plot.
+    pub corner: Corner,
+    /// Body text, or small text when that covers fewer data points.
+    pub text_style: TextStyle,
+}
+
 /// The corner of a `width` × `height` (points) plot of `panel` where the legend covers
-/// the fewest data points; ties (and a panel without legend entries or data) go to the
-/// upper right, in this order: upper right, upper left, lower right, lower left.
-pub fn legend_corner(panel: &Panel, width: f32, height: f32) -> Corner {
+/// the fewest data points, and its text style: the body text's best corner, unless every
+/// corner of a body-text legend covers data and a small-text legend covers fewer points.
+/// Ties (and a panel without legend entries or data) go to the upper right, in this
+/// order: upper right, upper left, lower right, lower left.
+pub fn legend_placement(panel: &Panel, width: f32, height: f32) -> LegendPlacement {
+    let body = LegendPlacement {
+        corner: Corner::RightTop,
+        text_style: TextStyle::Body,
+    };
     let labels: Vec<&str> = panel
         .series
         .iter()
@@ -34,7 +70,7 @@ pub fn legend_corner(panel: &Panel, width: f32, height: f32) -> Corner {
         .collect();
     let points = plot_points(panel);
     if points.is_empty() || labels.is_empty() {
-        return Corner::RightTop;
+        return body;
     }
     // The axes as the figure renderer fits them (explicit range, or the data padded).
     let fitted = |axis, k: usize| {
@@ -46,20 +82,45 @@ pub fn legend_corner(panel: &Panel, width: f32, height: f32) -> Corner {
         (lo, hi - lo)
     };
     let (x, y) = (fitted(&panel.x, 0), fitted(&panel.y, 1));
+    // Each data point in the unit square of the plot.
+    let unit: Vec<[f64; 2]> = points
+        .iter()
+        .map(|&[px, py]| [(px - x.0) / x.1, (py - y.0) / y.1])
+        .collect();
     let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
-    let box_w = ((BOX_PADDING + CHAR_WIDTH * longest as f64) / f64::from(width.max(1.0))).min(1.0);
-    let box_h = (ROW_HEIGHT * (labels.len() as f64 + 0.5) / f64::from(height.max(1.0))).min(1.0);
-    let covered = |corner: &Corner| {
+    let best = |m: &LegendMetrics| {
+        let box_w =
+            ((m.box_padding + m.char_width * longest as f64) / f64::from(width.max(1.0))).min(1.0);
+        let box_h =
+            (m.row_height * (labels.len() as f64 + 0.5) / f64::from(height.max(1.0))).min(1.0);
+        best_corner(&unit, box_w, box_h)
+    };
+    let (corner, covered) = best(&BODY);
+    if covered == 0 {
+        return LegendPlacement { corner, ..body };
+    }
+    match best(&SMALL) {
+        (small_corner, small_covered) if small_covered < covered => LegendPlacement {
+            corner: small_corner,
+            text_style: TextStyle::Small,
+        },
+        _ => LegendPlacement { corner, ..body },
+    }
+}
+
+/// The corner where a `box_w` × `box_h` box (fractions of the plot) covers the fewest of
+/// `unit` (points in the plot's unit square), and how many it covers there; ties go to
+/// the first corner of [`legend_placement`]'s order.
+fn best_corner(unit: &[[f64; 2]], box_w: f64, box_h: f64) -> (Corner, usize) {
+    let covered = |corner: Corner| {
         let (right, top) = match corner {
             Corner::RightTop => (true, true),
             Corner::LeftTop => (false, true),
             Corner::RightBottom => (true, false),
             Corner::LeftBottom => (false, false),
         };
-        points
-            .iter()
-            .filter(|&&[px, py]| {
-                let (u, v) = ((px - x.0) / x.1, (py - y.0) / y.1);
+        unit.iter()
+            .filter(|&&[u, v]| {
                 let in_x = if right { u >= 1.0 - box_w } else { u <= box_w };
                 let in_y = if top { v >= 1.0 - box_h } else { v <= box_h };
                 in_x && in_y
@@ -73,8 +134,9 @@ pub fn legend_corner(panel: &Panel, width: f32, height: f32) -> Corner {
         Corner::LeftBottom,
     ]
     .into_iter()
-    .min_by_key(covered)
-    .unwrap_or(Corner::RightTop)
+    .map(|c| (c, covered(c)))
+    .min_by_key(|&(_, n)| n)
+    .unwrap_or((Corner::RightTop, 0))
 }
 
 /// Every drawable point of the panel's series in plot coordinates, lines densified.
@@ -137,13 +199,13 @@ mod tests {
         // A curve rising into the upper right: the legend goes to the upper left.
         let rising: Vec<[f64; 2]> = (0..=20).map(|i| [i as f64, (i * i) as f64]).collect();
         let p = panel(rising, SeriesStyle::Line);
-        assert_eq!(legend_corner(&p, 400.0, 300.0), Corner::LeftTop);
+        assert_eq!(legend_placement(&p, 400.0, 300.0).corner, Corner::LeftTop);
         // Falling from the upper left: the upper right is free, the default.
         let falling: Vec<[f64; 2]> = (0..=20)
             .map(|i| [i as f64, 1.0 / (1.0 + i as f64)])
             .collect();
         let p = panel(falling, SeriesStyle::Line);
-        assert_eq!(legend_corner(&p, 400.0, 300.0), Corner::RightTop);
+        assert_eq!(legend_placement(&p, 400.0, 300.0).corner, Corner::RightTop);
     }
 
     #[test]
@@ -164,9 +226,32 @@ mod tests {
     #[test]
     fn nothing_to_avoid_keeps_the_default() {
         let p = panel(vec![], SeriesStyle::Line);
-        assert_eq!(legend_corner(&p, 400.0, 300.0), Corner::RightTop);
+        assert_eq!(legend_placement(&p, 400.0, 300.0).corner, Corner::RightTop);
         let mut p = panel(vec![[0.0, 0.0], [1.0, 1.0]], SeriesStyle::Markers);
         p.series[0].name.clear();
-        assert_eq!(legend_corner(&p, 400.0, 300.0), Corner::RightTop);
+        assert_eq!(legend_placement(&p, 400.0, 300.0).corner, Corner::RightTop);
+    }
+
+    #[test]
+    fn a_crowded_legend_shrinks_to_small_text_where_that_uncovers_data() {
+        // One point near each corner, inside a body-text legend of five 20-character labels
+        // (0.375 × 0.35 of a 400 × 300 plot) wherever it goes, outside a small-text one.
+        let near_corners = vec![[3.2, 3.2], [6.8, 3.2], [3.2, 6.8], [6.8, 6.8]];
+        let mut p = panel(near_corners, SeriesStyle::Markers);
+        p.x.range = Some((0.0, 10.0));
+        p.y.range = Some((0.0, 10.0));
+        p.series[0].name = "a label of 20 chars".into();
+        for _ in 0..4 {
+            p.series.push(Series {
+                points: vec![],
+                ..p.series[0].clone()
+            });
+        }
+        let placement = legend_placement(&p, 400.0, 300.0);
+        assert_eq!(placement.text_style, TextStyle::Small);
+        assert_eq!(placement.corner, Corner::RightTop);
+        // A roomier plot keeps the body text.
+        let roomy = legend_placement(&p, 800.0, 600.0);
+        assert_eq!(roomy.text_style, TextStyle::Body);
     }
 }

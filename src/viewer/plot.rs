@@ -5,7 +5,7 @@
 //! decade grid lines and tick labels and hover values converted back: what the user
 //! reads is always the figure's own value in the axis' unit.
 
-use super::legend::legend_corner;
+use super::legend::legend_placement;
 use crate::figure::{Axis, Figure, MARKER_COLOR, Marker, Panel, SeriesStyle, palette_color};
 use crate::plot::scale::axis_value;
 use egui::{Color32, Role, Ui, WidgetInfo};
@@ -50,6 +50,24 @@ pub fn format_value(v: f64) -> String {
     }
 }
 
+/// A log axis' tick label: [`format_value`] where that reads plainly (10⁻³ … 10⁶), and
+/// otherwise the short scientific form of a tick's round value, `1e-4`, `2e-5`: the long
+/// form `1.0000e-4` beside the plain `0.001` above it read as a change of scale.
+fn tick_number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-3..1e6).contains(&a) {
+        return format_value(v);
+    }
+    let mut exponent = a.log10().floor() as i32;
+    let mut mantissa = format_value(v / 10f64.powi(exponent));
+    // 10^k from powf can land a hair below the decade: its mantissa rounds to 10.
+    if mantissa.trim_start_matches('-') == "10" {
+        exponent += 1;
+        mantissa = mantissa.replace("10", "1");
+    }
+    format!("{mantissa}e{exponent}")
+}
+
 /// Decade grid of a log axis (in log10 coordinates): lines at every decade, and at
 /// 2…9 × each decade when the view spans few decades.
 fn log_grid(input: GridInput) -> Vec<GridMark> {
@@ -90,12 +108,12 @@ fn log_grid(input: GridInput) -> Vec<GridMark> {
 fn log_tick(mark: GridMark) -> String {
     let v = mark.value;
     if (v - v.round()).abs() < 1e-9 {
-        format_value(10f64.powf(v.round()))
+        tick_number(10f64.powf(v.round()))
     } else if mark.step_size >= 0.1 - 1e-12 {
         // Sub-decade lines: label 2 and 5 only, so labels never overlap.
         let m = 10f64.powf(v - v.floor()).round();
         if m == 2.0 || m == 5.0 {
-            format_value(10f64.powf(v))
+            tick_number(10f64.powf(v))
         } else {
             String::new()
         }
@@ -170,6 +188,14 @@ pub fn panel_ui(ui: &mut Ui, panel: &Panel, id: &str, width: f32, height: f32) {
         .widget_info(|| WidgetInfo::labeled(Role::Image, true, &description));
 }
 
+/// The panel's legend, where it hides the fewest data points ([`legend_placement`]).
+fn legend(panel: &Panel, width: f32, height: f32) -> Legend {
+    let placement = legend_placement(panel, width, height);
+    Legend::default()
+        .position(placement.corner)
+        .text_style(placement.text_style)
+}
+
 /// The plot of a panel: size, legend, axis labels and scales, fixed ranges, and the
 /// hover read-out in the axes' own units.
 fn panel_plot<'a>(panel: &Panel, id: &str, width: f32, height: f32) -> Plot<'a> {
@@ -180,7 +206,7 @@ fn panel_plot<'a>(panel: &Panel, id: &str, width: f32, height: f32) -> Plot<'a> 
     let mut plot = Plot::new(id)
         .width(width)
         .height(height)
-        .legend(Legend::default().position(legend_corner(panel, width, height)))
+        .legend(legend(panel, width, height))
         .x_axis_label(xl.clone())
         .y_axis_label(yl.clone())
         .label_formatter(move |pos| {
@@ -377,5 +403,25 @@ mod tests {
         });
         assert!(marks.iter().all(|m| m.value >= -0.1 && m.value <= 2.8));
         assert!(marks.iter().any(|m| m.value == 2.0));
+    }
+
+    #[test]
+    fn small_and_large_decades_read_short() {
+        let labels: Vec<String> = (-9..=8)
+            .map(|k| tick_number(10f64.powf(k as f64)))
+            .collect();
+        assert_eq!(
+            labels,
+            [
+                "1e-9", "1e-8", "1e-7", "1e-6", "1e-5", "1e-4", "0.001", "0.01", "0.1", "1", "10",
+                "100", "1000", "10000", "100000", "1e6", "1e7", "1e8"
+            ]
+        );
+        assert_eq!(tick_number(2e-5), "2e-5");
+        assert_eq!(tick_number(10f64.powf(2f64.log10() - 5.0)), "2e-5");
+        assert_eq!(tick_number(5e7), "5e7");
+        assert_eq!(tick_number(-3e-6), "-3e-6");
+        // Just below a decade (powf's rounding) still reads as that decade.
+        assert_eq!(tick_number(0.999_999_999_999_9e-4), "1e-4");
     }
 }
