@@ -6,7 +6,7 @@ use super::{DesignProblem, DesignVector, OSCILLATION_TOLERANCE, Performance, Puf
 use crate::demands;
 use crate::design::plate_law::PlateResponse;
 use crate::error::Result as ModelResult;
-use crate::theory;
+use crate::theory::{self, Complex};
 use std::f64::consts::PI;
 
 impl DesignProblem {
@@ -73,42 +73,76 @@ impl DesignProblem {
     /// stem's design with that radius (the stem's parts are taken in the order the
     /// formulas need them).
     pub(crate) fn evaluate_stem(&self, stem: &Stem, ro: f64) -> ModelResult<Performance> {
+        let air = self.requirements.template.air;
+        let l = stem.design.orifice_length;
+        let volume = stem.volume.clone()?;
+        // ω_n and λ of Eq. 17 once: `damping_ratio` and `puff_time_constant` would each
+        // compute both again. The same functions and the same quotient ζ = λ/ω_n, so the
+        // same numbers and the same first error.
+        let natural = theory::orifice_oscillator_natural_frequency(&air, ro, l, volume)?;
+        let decay = theory::viscous_decay_rate(&air, ro)?;
+        let roots = theory::auxiliary_roots(natural, decay)?;
+        let pressure_jump = stem.pressure_jump.clone()?;
+        let viscous = theory::viscous_peak_velocity(&air, ro, l, pressure_jump)?;
+        let inviscid = theory::inviscid_peak_velocity(&air, ro, l, volume, pressure_jump)?;
+        let knudsen = demands::knudsen_number(&air, 2.0 * ro)?;
+        let radii = stem.radii.clone()?;
+        let resolved = Resolved {
+            volume,
+            pressure_jump,
+            radii,
+        };
+        let orifice = Orifice {
+            natural,
+            decay,
+            roots,
+            viscous,
+            inviscid,
+            knudsen,
+        };
+        Ok(self.complete(stem, ro, &resolved, &orifice))
+    }
+
+    /// The performance of a stem's design at radius `ro` from the numbers that need the
+    /// radius (`orifice`) and the stem's own, found valid (`resolved`): the one assembly
+    /// that [`evaluate_stem`](Self::evaluate_stem) and the grid's shortcut share.
+    pub(super) fn complete(
+        &self,
+        stem: &Stem,
+        ro: f64,
+        resolved: &Resolved,
+        orifice: &Orifice,
+    ) -> Performance {
         let r = &self.requirements;
-        let air = r.template.air;
         let plate = &stem.plate;
         let x = DesignVector {
             orifice_radius: ro,
             ..stem.design
         };
         let (l, rd) = (x.orifice_length, x.diaphragm_radius);
-        let volume = stem.volume.clone()?;
-        // ω_n and λ of Eq. 17 once: `damping_ratio` and `puff_time_constant` would each
-        // compute both again. The same functions and the same quotient ζ = λ/ω_n, so the
-        // same numbers and the same first error.
-        let omega_n = theory::orifice_oscillator_natural_frequency(&air, ro, l, volume)?;
-        let lambda = theory::viscous_decay_rate(&air, ro)?;
+        let Orifice {
+            natural: omega_n,
+            decay: lambda,
+            ..
+        } = *orifice;
         let zeta = lambda / omega_n;
         let tau_qs = 2.0 * lambda / (omega_n * omega_n);
         let envelope = 1.0 / lambda;
-        let roots = theory::auxiliary_roots(omega_n, lambda)?;
-        let tau_slow = theory::slow_root_time_constant(&roots).unwrap_or(envelope);
+        let tau_slow = theory::slow_root_time_constant(&orifice.roots).unwrap_or(envelope);
         let puff = match r.puff_time {
             PuffTimeModel::QuasiSteady => tau_qs.max(envelope),
             PuffTimeModel::SlowRoot => tau_slow,
         };
         let tau_d = stem.diaphragm_response_time;
-        let dp = stem.pressure_jump.clone()?;
-        let visc = theory::viscous_peak_velocity(&air, ro, l, dp)?;
-        let inv = theory::inviscid_peak_velocity(&air, ro, l, volume, dp)?;
+        let (visc, inv) = (orifice.viscous, orifice.inviscid);
         let velocity = if r.inviscid_cap { visc.min(inv) } else { visc };
-        let knudsen = demands::knudsen_number(&air, 2.0 * ro)?;
-        let (helmholtz_radius, velocity_optimal_radius) = stem.radii.clone()?;
-        Ok(Performance {
+        let (helmholtz_radius, velocity_optimal_radius) = resolved.radii;
+        Performance {
             design: x,
             piezo_radius: self.laws.piezo_radius_ratio * rd,
             piezo_thickness: stem.piezo_thickness,
             drive_voltage: r.drive_field * stem.piezo_thickness,
-            cavity_volume: volume,
+            cavity_volume: resolved.volume,
             damping_ratio: zeta,
             puff_time_quasi_steady: tau_qs,
             puff_time_slow_root: tau_slow,
@@ -124,17 +158,43 @@ impl DesignProblem {
             free_centre_deflection: plate.centre_deflection_per_field * r.drive_field,
             back_pressure_ratio: stem.back_pressure_ratio,
             mean_deflection: stem.mean_deflection,
-            pressure_jump: dp,
+            pressure_jump: resolved.pressure_jump,
             viscous_velocity: visc,
             inviscid_velocity: inv,
             velocity,
-            knudsen,
+            knudsen: orifice.knudsen,
             area_ratio: (ro / rd).powi(2),
             length_to_radius: l / ro,
             helmholtz_radius,
             velocity_optimal_radius,
-        })
+        }
     }
+}
+
+/// A stem's values that an evaluation needs, once none of them is an error.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Resolved {
+    pub(super) volume: f64,
+    pub(super) pressure_jump: f64,
+    /// Eqs. 20 and 27: the Helmholtz threshold and velocity-optimal radii.
+    pub(super) radii: (f64, f64),
+}
+
+/// The formulas of an evaluation that need the orifice radius.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Orifice {
+    /// ω_n of Eq. 17.
+    pub(super) natural: f64,
+    /// λ = 3ν/R_o² of Eq. 17.
+    pub(super) decay: f64,
+    /// Eq. 19's roots.
+    pub(super) roots: [Complex; 2],
+    /// Eq. 26.
+    pub(super) viscous: f64,
+    /// Eq. 24.
+    pub(super) inviscid: f64,
+    /// Eq. 6 at the diameter 2R_o.
+    pub(super) knudsen: f64,
 }
 
 /// What an evaluation computes without the orifice radius ([`DesignProblem::stem`]):
@@ -142,15 +202,15 @@ impl DesignProblem {
 /// evaluation would raise them.
 #[derive(Debug, Clone)]
 pub(crate) struct Stem {
-    design: DesignVector,
-    plate: PlateResponse,
-    volume: ModelResult<f64>,
-    diaphragm_response_time: f64,
-    free_mean_deflection: f64,
-    back_pressure_ratio: f64,
-    mean_deflection: f64,
-    pressure_jump: ModelResult<f64>,
-    piezo_thickness: f64,
+    pub(super) design: DesignVector,
+    pub(super) plate: PlateResponse,
+    pub(super) volume: ModelResult<f64>,
+    pub(super) diaphragm_response_time: f64,
+    pub(super) free_mean_deflection: f64,
+    pub(super) back_pressure_ratio: f64,
+    pub(super) mean_deflection: f64,
+    pub(super) pressure_jump: ModelResult<f64>,
+    pub(super) piezo_thickness: f64,
     /// Eqs. 20 and 27: the Helmholtz threshold and velocity-optimal radii.
-    radii: ModelResult<(f64, f64)>,
+    pub(super) radii: ModelResult<(f64, f64)>,
 }
