@@ -16,7 +16,9 @@
 //! bounding box keeps them; it shrinks only as fast as the margin τ.
 
 use crate::design::DesignError;
-use crate::design::problem::{DESIGN_VARIABLES, DesignProblem, DesignVector, RO, VARIABLE_NAMES};
+use crate::design::problem::{
+    DESIGN_VARIABLES, DesignProblem, DesignVector, FeasibilityChecks, GridRadii, RO, VARIABLE_NAMES,
+};
 use rayon::prelude::*;
 
 /// Grid and zoom settings.
@@ -160,8 +162,11 @@ fn grid_axes(current: &LogBox, n: usize) -> Vec<Vec<f64>> {
 ///
 /// The orifice radius is the grid's fastest axis: the points are walked as one stem per
 /// combination of the other four sizes ([`DesignProblem::stem`]: the plate laws, the
-/// pressure jump, Eqs. 20 and 27) completed at every radius of the axis, the same numbers
-/// as a full evaluation of each point. The sizes' exponentials are taken once per axis.
+/// pressure jump, Eqs. 20 and 27) completed at every radius of the axis, with the
+/// radius-only factors of the formulas taken once per axis ([`GridRadii`]): the same
+/// numbers as a full evaluation of each point. The requirements that only the stem
+/// decides are checked at its first point that evaluates ([`FeasibilityChecks`]); if
+/// one fails, no radius of the stem is feasible and the rest are skipped.
 fn feasible_points(
     problem: &DesignProblem,
     axes: &[Vec<f64>],
@@ -174,7 +179,9 @@ fn feasible_points(
         .iter()
         .map(|axis| axis.iter().map(|y| y.exp()).collect())
         .collect();
-    let (radius_logs, radii) = (&axes[RO], &sizes[RO]);
+    let radius_logs = &axes[RO];
+    let radii = GridRadii::new(problem, &sizes[RO]);
+    let checks = FeasibilityChecks::new(problem, FEASIBILITY_SLACK);
     let per_stem = radii.len();
     // Stems between two reads of the stop request: about POLL_POINTS grid points.
     let poll_stems = (POLL_POINTS / per_stem).max(1);
@@ -197,12 +204,16 @@ fn feasible_points(
             let plate = problem
                 .laws
                 .predict(design.diaphragm_radius, design.diaphragm_thickness);
-            let stem = problem.stem(&design, &plate);
-            for (&y_ro, &ro) in radius_logs.iter().zip(radii) {
-                let Ok(perf) = problem.evaluate_stem(&stem, ro) else {
+            let stem = problem.grid_stem(problem.stem(&design, &plate), &radii);
+            let mut stem_met = None;
+            for (k, &y_ro) in radius_logs.iter().enumerate() {
+                let Ok(perf) = stem.evaluate(k) else {
                     continue;
                 };
-                if perf.velocity.is_finite() && problem.is_feasible(&perf, FEASIBILITY_SLACK) {
+                if !*stem_met.get_or_insert_with(|| checks.stem_met(problem, &perf)) {
+                    break;
+                }
+                if perf.velocity.is_finite() && checks.point_met(problem, &perf) {
                     y[RO] = y_ro;
                     points.push((perf.velocity, y));
                 }
@@ -287,8 +298,53 @@ mod tests {
                 !one_by_one.is_empty(),
                 "n = {n}: no feasible point to compare"
             );
-            assert_eq!(by_stems, one_by_one, "n = {n}");
+            // Debug prints each f64's shortest round-trip form: equal strings, equal bits.
+            assert_eq!(
+                format!("{by_stems:?}"),
+                format!("{one_by_one:?}"),
+                "n = {n}"
+            );
         }
+    }
+
+    #[test]
+    fn a_grid_stem_is_the_full_evaluation_bit_for_bit_and_error_for_error() {
+        let problem = flight_problem();
+        let outer = outer_box(&problem).expect("box");
+        // Beyond the box on every side, and radii no formula accepts: the full path.
+        let wide = outer.map(|(lo, hi)| (lo - 3.0, hi + 3.0));
+        let axes = grid_axes(&wide, 6);
+        let mut radii: Vec<f64> = axes[RO].iter().map(|y| y.exp()).collect();
+        radii.extend([0.0, -1.0, f64::NAN, f64::INFINITY, f64::MAX]);
+        let grid = GridRadii::new(&problem, &radii);
+        let (mut ok, mut failed) = (0, 0);
+        for stem_index in 0..axes.iter().skip(1).map(Vec::len).product() {
+            let mut x = [0.0; DESIGN_VARIABLES];
+            let mut k = stem_index;
+            for i in 1..DESIGN_VARIABLES {
+                x[i] = axes[i][k % axes[i].len()].exp();
+                k /= axes[i].len();
+            }
+            let design = DesignVector::from_slice(&x);
+            let plate = problem
+                .laws
+                .predict(design.diaphragm_radius, design.diaphragm_thickness);
+            let stem = problem.grid_stem(problem.stem(&design, &plate), &grid);
+            for (k, &ro) in radii.iter().enumerate() {
+                let full = DesignVector {
+                    orifice_radius: ro,
+                    ..design
+                };
+                let expected = problem.evaluate_with_plate(&full, &plate);
+                let got = stem.evaluate(k);
+                assert_eq!(format!("{got:?}"), format!("{expected:?}"), "{full:?}");
+                if got.is_ok() { ok += 1 } else { failed += 1 }
+            }
+        }
+        assert!(
+            ok > 1000 && failed > 1000,
+            "{ok} evaluated, {failed} failed"
+        );
     }
 
     #[test]

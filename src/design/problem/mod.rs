@@ -52,10 +52,12 @@
 mod constraints;
 mod corrections;
 mod evaluate;
+mod grid;
 mod plate_cache;
 mod types;
 
 pub use corrections::{Corrections, LocalMonomial, TrustRegion};
+pub(crate) use grid::{FeasibilityChecks, GridRadii};
 pub use types::*;
 
 use crate::design::DesignError;
@@ -142,23 +144,34 @@ impl DesignProblem {
     /// Whether a design meets every requirement and bound (physical forms), with a
     /// relative slack `tolerance`.
     pub fn is_feasible(&self, perf: &Performance, tolerance: f64) -> bool {
+        let checked = self
+            .constraints
+            .iter()
+            .filter(|c| c.kind != ConstraintKind::Model);
+        self.meets(checked, perf, tolerance)
+    }
+
+    /// Whether `perf` meets each of `constraints` (physical forms) with slack `tolerance`.
+    pub(super) fn meets<'a>(
+        &self,
+        mut constraints: impl Iterator<Item = &'a DesignConstraint>,
+        perf: &Performance,
+        tolerance: f64,
+    ) -> bool {
         // The consistent point on the stack: this runs millions of times in the grid.
         let mut x = [0.0; S + 1];
         x[..DESIGN_VARIABLES].copy_from_slice(&perf.design.to_array());
         x[U] = perf.velocity;
         x[S] = perf.puff_time;
         let x = &x[..self.n()];
-        self.constraints
-            .iter()
-            .filter(|c| c.kind != ConstraintKind::Model)
-            .all(|c| {
-                let v = (c.physical)(perf, x);
-                if c.equality {
-                    (v - 1.0).abs() <= tolerance
-                } else {
-                    v <= 1.0 + tolerance
-                }
-            })
+        constraints.all(|c| {
+            let v = (c.physical)(perf, x);
+            if c.equality {
+                (v - 1.0).abs() <= tolerance
+            } else {
+                v <= 1.0 + tolerance
+            }
+        })
     }
 
     fn program(&self, condense_at: Option<&[f64]>, skip: &[&str]) -> GeometricProgram {
