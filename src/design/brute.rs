@@ -17,7 +17,8 @@
 
 use crate::design::DesignError;
 use crate::design::problem::{
-    DESIGN_VARIABLES, DesignProblem, DesignVector, FeasibilityChecks, GridRadii, RO, VARIABLE_NAMES,
+    DESIGN_VARIABLES, DesignProblem, DesignVector, FeasibilityChecks, GridRadii, GridStem, RO,
+    VARIABLE_NAMES,
 };
 use rayon::prelude::*;
 
@@ -164,9 +165,11 @@ fn grid_axes(current: &LogBox, n: usize) -> Vec<Vec<f64>> {
 /// combination of the other four sizes ([`DesignProblem::stem`]: the plate laws, the
 /// pressure jump, Eqs. 20 and 27) completed at every radius of the axis, with the
 /// radius-only factors of the formulas taken once per axis ([`GridRadii`]): the same
-/// numbers as a full evaluation of each point. The requirements that only the stem
-/// decides are checked at its first point that evaluates ([`FeasibilityChecks`]); if
-/// one fails, no radius of the stem is feasible and the rest are skipped.
+/// numbers as a full evaluation of each point. The requirements that only the radius
+/// decides are checked once per radius, at the first stem; a radius that fails one is
+/// not evaluated in any stem. Those that only the stem decides are checked at its first
+/// point that evaluates ([`FeasibilityChecks`]); if one fails, no radius of the stem is
+/// feasible and the rest are skipped.
 fn feasible_points(
     problem: &DesignProblem,
     axes: &[Vec<f64>],
@@ -182,6 +185,7 @@ fn feasible_points(
     let radius_logs = &axes[RO];
     let radii = GridRadii::new(problem, &sizes[RO]);
     let checks = FeasibilityChecks::new(problem, FEASIBILITY_SLACK);
+    let radii_met = checks.radii_met(&first_stem(problem, &sizes, &radii));
     let per_stem = radii.len();
     // Stems between two reads of the stop request: about POLL_POINTS grid points.
     let poll_stems = (POLL_POINTS / per_stem).max(1);
@@ -207,13 +211,19 @@ fn feasible_points(
             let stem = problem.grid_stem(problem.stem(&design, &plate), &radii);
             let mut stem_met = None;
             for (k, &y_ro) in radius_logs.iter().enumerate() {
+                if radii_met[k] == Some(false) {
+                    continue;
+                }
                 let Ok(perf) = stem.evaluate(k) else {
                     continue;
                 };
                 if !*stem_met.get_or_insert_with(|| checks.stem_met(problem, &perf)) {
                     break;
                 }
-                if perf.velocity.is_finite() && checks.point_met(problem, &perf) {
+                if perf.velocity.is_finite()
+                    && radii_met[k].unwrap_or_else(|| checks.radius_met(problem, &perf))
+                    && checks.point_met(problem, &perf)
+                {
                     y[RO] = y_ro;
                     points.push((perf.velocity, y));
                 }
@@ -225,6 +235,21 @@ fn feasible_points(
         return Err(DesignError::Cancelled);
     }
     Ok(points)
+}
+
+/// The grid's first stem (every other size at its axis's first value), where the
+/// radius constraints are decided for every stem.
+fn first_stem<'a>(
+    problem: &'a DesignProblem,
+    sizes: &[Vec<f64>],
+    radii: &'a GridRadii,
+) -> GridStem<'a> {
+    let x: Vec<f64> = sizes.iter().map(|axis| axis[0]).collect();
+    let design = DesignVector::from_slice(&x);
+    let plate = problem
+        .laws
+        .predict(design.diaphragm_radius, design.diaphragm_thickness);
+    problem.grid_stem(problem.stem(&design, &plate), radii)
 }
 
 /// The next level's box: around the points within e^−margin of the best, padded,
@@ -288,22 +313,27 @@ mod tests {
     fn stems_find_the_points_a_full_evaluation_of_each_finds() {
         let problem = flight_problem();
         let outer = outer_box(&problem).expect("box");
-        // The whole fabrication box, most of its points infeasible.
+        // The whole fabrication box, most of its points infeasible, then the boxes the
+        // search zooms to, where the requirements that decide are the active ones.
         for n in [5, 7] {
-            let axes = grid_axes(&outer, n);
-            let total = axes.iter().map(Vec::len).product();
-            let by_stems = feasible_points(&problem, &axes, total, &|| false).expect("grid");
-            let one_by_one = feasible_points_one_by_one(&problem, &axes, total);
-            assert!(
-                !one_by_one.is_empty(),
-                "n = {n}: no feasible point to compare"
-            );
-            // Debug prints each f64's shortest round-trip form: equal strings, equal bits.
-            assert_eq!(
-                format!("{by_stems:?}"),
-                format!("{one_by_one:?}"),
-                "n = {n}"
-            );
+            let (mut current, mut margin) = (outer, 1.0);
+            for level in 0..4 {
+                let axes = grid_axes(&current, n);
+                let total = axes.iter().map(Vec::len).product();
+                let by_stems = feasible_points(&problem, &axes, total, &|| false).expect("grid");
+                let one_by_one = feasible_points_one_by_one(&problem, &axes, total);
+                let at = format!("n = {n}, level {level}");
+                assert!(!one_by_one.is_empty(), "{at}: no feasible point to compare");
+                // Debug prints each f64's shortest round-trip form: equal strings, equal bits.
+                assert_eq!(format!("{by_stems:?}"), format!("{one_by_one:?}"), "{at}");
+                let best = one_by_one
+                    .iter()
+                    .copied()
+                    .reduce(|a, b| if b.0 > a.0 { b } else { a })
+                    .expect("best");
+                current = zoomed(&current, &outer, &one_by_one, best, margin, n);
+                margin *= 0.5;
+            }
         }
     }
 

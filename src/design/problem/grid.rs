@@ -16,8 +16,10 @@
 //!
 //! # Feasibility by stem
 //! [`FeasibilityChecks`] splits [`DesignProblem::is_feasible`]'s constraints into those
-//! that cannot depend on the radius and the rest: a stem that fails one of the former
-//! has no feasible point, and the grid skips its remaining radii.
+//! that cannot depend on the radius, those that depend on nothing else, and the rest: a
+//! stem that fails one of the first has no feasible point, and the grid skips its
+//! remaining radii; a radius that fails one of the second has none either, and the grid
+//! does not evaluate it at all.
 //!
 //! # Why the same points fail
 //! The shortcut is taken only when every check the theory functions make, other than
@@ -186,16 +188,18 @@ impl GridStem<'_> {
 
 /// [`DesignProblem::is_feasible`]'s constraints split for a grid walked by stems.
 ///
-/// A constraint is a stem's when its GP form is exact (the physical ratio is that
-/// monomial or posynomial identically, not a corrected or condensed one) and no term
-/// has an exponent on R_o, U or s: its physical ratio then reads only the values a stem
-/// fixes (the four other sizes, the plate, ΔP, the radii of Eqs. 20 and 27), which are
-/// the same bits at every radius of the stem. Every other one is checked per point.
+/// A constraint whose GP form is exact (the physical ratio is that monomial or
+/// posynomial identically, not a corrected or condensed one) reads only the values of
+/// the variables its terms have exponents on. With none on R_o, U or s it is a stem's:
+/// it reads only what a stem fixes (the four other sizes, the plate, ΔP, the radii of
+/// Eqs. 20 and 27), the same bits at every radius of the stem. With none but on R_o it
+/// is a radius's: the same bits in every stem. Every other one is checked per point.
 /// The `all` of pure predicates does not depend on their order, so the split decides
 /// every point as `is_feasible` does.
 #[derive(Debug, Clone)]
 pub(crate) struct FeasibilityChecks {
     stem: Vec<usize>,
+    radius: Vec<usize>,
     point: Vec<usize>,
     tolerance: f64,
 }
@@ -203,35 +207,64 @@ pub(crate) struct FeasibilityChecks {
 impl FeasibilityChecks {
     /// The split of `problem`'s requirements and bounds, with slack `tolerance`.
     pub(crate) fn new(problem: &DesignProblem, tolerance: f64) -> FeasibilityChecks {
-        let radius_free = |i: usize| {
+        // Whether every term of an exact constraint has no exponent on the variables
+        // `on` selects (the GP vector's index).
+        let free_of = |i: usize, on: &dyn Fn(usize) -> bool| {
             let c = &problem.constraints[i];
             c.gp_exact
-                && c.gp.terms.iter().all(|t| {
-                    [RO, U, S]
-                        .iter()
-                        .all(|&j| t.exponents.get(j).is_none_or(|&a| a == 0.0))
-                })
+                && c.gp
+                    .terms
+                    .iter()
+                    .all(|t| (t.exponents.iter().enumerate()).all(|(j, &a)| !on(j) || a == 0.0))
         };
-        let (stem, point) = (0..problem.constraints.len())
-            .filter(|&i| problem.constraints[i].kind != ConstraintKind::Model)
-            .partition(|&i| radius_free(i));
-        FeasibilityChecks {
-            stem,
-            point,
+        let mut checks = FeasibilityChecks {
+            stem: vec![],
+            radius: vec![],
+            point: vec![],
             tolerance,
+        };
+        for (i, c) in problem.constraints.iter().enumerate() {
+            if c.kind == ConstraintKind::Model {
+                continue;
+            }
+            let list = if free_of(i, &|j| [RO, U, S].contains(&j)) {
+                &mut checks.stem
+            } else if free_of(i, &|j| j != RO) {
+                &mut checks.radius
+            } else {
+                &mut checks.point
+            };
+            list.push(i);
         }
+        checks
     }
 
     /// Whether `perf` meets the constraints of its stem.
     pub(crate) fn stem_met(&self, problem: &DesignProblem, perf: &Performance) -> bool {
-        let constraints = self.stem.iter().map(|&i| &problem.constraints[i]);
+        self.met(&self.stem, problem, perf)
+    }
+
+    /// Whether `perf` meets the constraints of its radius.
+    pub(crate) fn radius_met(&self, problem: &DesignProblem, perf: &Performance) -> bool {
+        self.met(&self.radius, problem, perf)
+    }
+
+    /// Whether `perf` meets the constraints that depend on its radius and its stem.
+    pub(crate) fn point_met(&self, problem: &DesignProblem, perf: &Performance) -> bool {
+        self.met(&self.point, problem, perf)
+    }
+
+    fn met(&self, list: &[usize], problem: &DesignProblem, perf: &Performance) -> bool {
+        let constraints = list.iter().map(|&i| &problem.constraints[i]);
         problem.meets(constraints, perf, self.tolerance)
     }
 
-    /// Whether `perf` meets the constraints that depend on its radius.
-    pub(crate) fn point_met(&self, problem: &DesignProblem, perf: &Performance) -> bool {
-        let constraints = self.point.iter().map(|&i| &problem.constraints[i]);
-        problem.meets(constraints, perf, self.tolerance)
+    /// Per radius of `stem`'s axis, whether it meets the radius constraints, as decided
+    /// at that stem (for every stem); `None` where the stem does not evaluate there.
+    pub(crate) fn radii_met(&self, stem: &GridStem) -> Vec<Option<bool>> {
+        (0..stem.radii.len())
+            .map(|k| Some(self.radius_met(stem.problem, &stem.evaluate(k).ok()?)))
+            .collect()
     }
 }
 
@@ -241,10 +274,11 @@ mod tests {
     use crate::design::problem::{DESIGN_VARIABLES, DesignVector, flight_problem};
 
     #[test]
-    fn a_stem_constraint_has_the_same_ratio_at_every_radius_of_the_stem() {
+    fn stem_and_radius_constraints_have_the_same_ratio_across_radii_and_stems() {
         let problem = flight_problem();
         let checks = FeasibilityChecks::new(&problem, 0.0);
-        assert!(!checks.stem.is_empty() && !checks.point.is_empty());
+        let lists = [&checks.stem, &checks.radius, &checks.point];
+        assert!(lists.iter().all(|l| !l.is_empty()), "{checks:?}");
         let b = &problem.requirements.bounds;
         let axis = |i: usize, n: usize| -> Vec<f64> {
             let (lo, hi) = (b.lower[i].expect("lower"), b.upper[i].expect("upper"));
@@ -255,6 +289,8 @@ mod tests {
         };
         let radii = GridRadii::new(&problem, &axis(RO, 9));
         let others: Vec<Vec<f64>> = (1..DESIGN_VARIABLES).map(|i| axis(i, 4)).collect();
+        // The radius constraints' ratios (bits) at each radius, from the first stem there.
+        let mut at_radius: Vec<Option<Vec<u64>>> = vec![None; radii.len()];
         let mut compared = 0;
         for stem_index in 0..4usize.pow(4) {
             let mut x = [0.0; DESIGN_VARIABLES];
@@ -266,16 +302,25 @@ mod tests {
                 .laws
                 .predict(design.diaphragm_radius, design.diaphragm_thickness);
             let stem = problem.grid_stem(problem.stem(&design, &plate), &radii);
-            let ratios: Vec<Vec<u64>> = (0..radii.len())
-                .filter_map(|k| stem.evaluate(k).ok())
-                .map(|perf| {
-                    let x = problem.consistent_point(&perf);
-                    let ratio = |&i: &usize| (problem.constraints[i].physical)(&perf, &x);
-                    checks.stem.iter().map(|i| ratio(i).to_bits()).collect()
-                })
-                .collect();
-            compared += ratios.len();
-            assert!(ratios.windows(2).all(|w| w[0] == w[1]), "{design:?}");
+            let mut at_stem = None;
+            for k in 0..radii.len() {
+                let Ok(perf) = stem.evaluate(k) else {
+                    continue;
+                };
+                let x = problem.consistent_point(&perf);
+                let bits = |list: &[usize]| -> Vec<u64> {
+                    let ratio = |i: usize| (problem.constraints[i].physical)(&perf, &x);
+                    list.iter().map(|&i| ratio(i).to_bits()).collect()
+                };
+                let stem_bits = bits(&checks.stem);
+                assert_eq!(at_stem.get_or_insert_with(|| stem_bits.clone()), &stem_bits);
+                let radius_bits = bits(&checks.radius);
+                assert_eq!(
+                    at_radius[k].get_or_insert_with(|| radius_bits.clone()),
+                    &radius_bits
+                );
+                compared += 1;
+            }
         }
         assert!(compared > 500, "{compared}");
     }

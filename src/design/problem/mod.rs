@@ -57,7 +57,7 @@ mod plate_cache;
 mod types;
 
 pub use corrections::{Corrections, LocalMonomial, TrustRegion};
-pub(crate) use grid::{FeasibilityChecks, GridRadii};
+pub(crate) use grid::{FeasibilityChecks, GridRadii, GridStem};
 pub use types::*;
 
 use crate::design::DesignError;
