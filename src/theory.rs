@@ -70,6 +70,7 @@ pub enum HelmholtzRegime {
 
 impl HelmholtzRegime {
     /// Classifies a damping ratio ζ (see [`damping_ratio`]).
+    #[inline]
     pub fn from_damping_ratio(damping_ratio: f64) -> Result<Self> {
         let zeta = require_positive("damping_ratio", damping_ratio)?;
         Ok(if (zeta - 1.0).abs() <= CRITICAL_DAMPING_TOLERANCE {
@@ -207,6 +208,7 @@ pub fn auxiliary_equation_roots(
 
 /// Eq. 19's roots ([`auxiliary_equation_roots`]) from ω_n (Eq. 17) and λ = 3ν/R_o², for a
 /// caller that holds both already (the design evaluation of every grid point).
+#[inline]
 pub(crate) fn auxiliary_roots(natural: f64, decay: f64) -> Result<[Complex; 2]> {
     let regime = HelmholtzRegime::from_damping_ratio(decay / natural)?;
     let root = |re, im| Complex { re, im };
@@ -243,6 +245,7 @@ pub fn puff_time_constant(
 }
 
 /// Eq. 17's puff time constant ([`puff_time_constant`]) from Eq. 19's roots.
+#[inline]
 pub(crate) fn slow_root_time_constant([_, slow]: &[Complex; 2]) -> Option<f64> {
     // The roots are purely imaginary exactly when the system is not oscillating.
     (slow.re == 0.0).then(|| 1.0 / slow.im)
