@@ -2,8 +2,8 @@
 //! the orifice radius fastest, so the factors of the theory formulas that depend only on
 //! the radius are computed once per radius axis ([`GridRadii`]), those that depend only
 //! on the other four sizes once per stem ([`GridStem`]), and the gas and the sizes are
-//! checked once, not in every formula of every point (`check_cavity` with
-//! `Air::validate` was a sixth of the grid's time).
+//! checked once, not in every formula of every point (`check_cavity` alone, with
+//! `Air::validate`, was 6 % of a design study's time).
 //!
 //! # Why the numbers are bit-identical
 //! Rust evaluates `a * b * c / (d * e)` as `((a·b)·c)/(d·e)`, each step rounded, and
@@ -14,12 +14,12 @@
 //! theory function's order. The intermediate values are the theory function's, so the
 //! result is too. Each helper names the function and equation it splits.
 //!
-//! # Feasibility by stem
+//! # Feasibility by stem and by radius
 //! [`FeasibilityChecks`] splits [`DesignProblem::is_feasible`]'s constraints into those
 //! that cannot depend on the radius, those that depend on nothing else, and the rest: a
 //! stem that fails one of the first has no feasible point, and the grid skips its
-//! remaining radii; a radius that fails one of the second has none either, and the grid
-//! does not evaluate it at all.
+//! remaining radii (about half the stems of design_flight's search); a radius that fails
+//! one of the second has none either, and the grid does not evaluate it at all.
 //!
 //! # Why the same points fail
 //! The shortcut is taken only when every check the theory functions make, other than
