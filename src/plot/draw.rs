@@ -47,7 +47,7 @@ pub(super) struct Sizes {
 }
 
 impl Sizes {
-    fn new(scale: f64, text_slack: f64) -> Self {
+    pub(super) fn new(scale: f64, text_slack: f64) -> Self {
         let s = scale.clamp(0.25, 16.0);
         let px = |v: f64| (v * s).round().max(1.0);
         Self {
@@ -271,6 +271,7 @@ fn draw_panel<DB: DrawingBackend>(
     // Bands are drawn first (they are background) but listed among the other markers,
     // after the series.
     let band_entries = draw_bands(&canvas, panel, &mut covered)?;
+    let series_start = covered.len();
     let mut any_data = false;
     for (i, s) in panel.series.iter().enumerate() {
         let color = rgb(palette_color(panel.series_color_index(i)));
@@ -283,6 +284,7 @@ fn draw_panel<DB: DrawingBackend>(
             });
         }
     }
+    let series = series_start..covered.len();
     draw_markers(&canvas, panel, band_entries, &mut covered, &mut legend)?;
     let area = canvas.area;
     let (xr, yr) = area.get_pixel_range();
@@ -302,7 +304,7 @@ fn draw_panel<DB: DrawingBackend>(
         .into_iter()
         .map(|(cx, cy, w)| (cx - xr.start, cy - yr.start, w))
         .collect();
-    draw_legend(&plot, &legend, &covered, sz)
+    draw_legend(&plot, &legend, &covered, series, sz)
 }
 
 /// Where a panel's data is drawn: the plotting area, its axes, the clip rectangle in

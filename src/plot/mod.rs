@@ -90,7 +90,7 @@ impl RenderOptions {
 }
 
 /// Registers the embedded font once per process; later calls return the outcome.
-fn ensure_font() -> Result<(), String> {
+pub(super) fn ensure_font() -> Result<(), String> {
     static FONT: OnceLock<Result<(), String>> = OnceLock::new();
     FONT.get_or_init(|| {
         plotters::style::register_font(
