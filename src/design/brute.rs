@@ -204,11 +204,7 @@ fn feasible_points(
                 (y[i], x[i]) = (axes[i][k % n], sizes[i][k % n]);
                 k /= n;
             }
-            let design = DesignVector::from_slice(&x);
-            let plate = problem
-                .laws
-                .predict(design.diaphragm_radius, design.diaphragm_thickness);
-            let stem = problem.grid_stem(problem.stem(&design, &plate), &radii);
+            let stem = problem.grid_stem(&DesignVector::from_slice(&x), &radii);
             let mut stem_met = None;
             for (k, &y_ro) in radius_logs.iter().enumerate() {
                 if radii_met[k] == Some(false) {
@@ -245,11 +241,7 @@ fn first_stem<'a>(
     radii: &'a GridRadii,
 ) -> GridStem<'a> {
     let x: Vec<f64> = sizes.iter().map(|axis| axis[0]).collect();
-    let design = DesignVector::from_slice(&x);
-    let plate = problem
-        .laws
-        .predict(design.diaphragm_radius, design.diaphragm_thickness);
-    problem.grid_stem(problem.stem(&design, &plate), radii)
+    problem.grid_stem(&DesignVector::from_slice(&x), radii)
 }
 
 /// The next level's box: around the points within e^−margin of the best, padded,
@@ -359,7 +351,7 @@ mod tests {
             let plate = problem
                 .laws
                 .predict(design.diaphragm_radius, design.diaphragm_thickness);
-            let stem = problem.grid_stem(problem.stem(&design, &plate), &grid);
+            let stem = problem.grid_stem(&design, &grid);
             for (k, &ro) in radii.iter().enumerate() {
                 let full = DesignVector {
                     orifice_radius: ro,

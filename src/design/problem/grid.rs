@@ -29,7 +29,7 @@
 //! itself, which raises its error.
 
 use super::evaluate::{Orifice, Resolved, Stem};
-use super::{ConstraintKind, DesignProblem, Performance, RO, S, U};
+use super::{ConstraintKind, DesignProblem, DesignVector, Performance, RO, S, U};
 use crate::error::{Result as ModelResult, require_non_negative, require_positive};
 use crate::model::air::Air;
 use crate::theory;
@@ -119,8 +119,17 @@ fn radius_terms(air: &Air, ro: f64) -> Option<RadiusTerms> {
 }
 
 impl DesignProblem {
-    /// A stem ready to be completed at every radius of `radii`.
-    pub(crate) fn grid_stem<'a>(&'a self, stem: Stem, radii: &'a GridRadii) -> GridStem<'a> {
+    /// The stem of `design` (its orifice radius ignored; the plate from the plate laws),
+    /// ready to be completed at every radius of `radii`.
+    pub(crate) fn grid_stem<'a>(
+        &'a self,
+        design: &DesignVector,
+        radii: &'a GridRadii,
+    ) -> GridStem<'a> {
+        let plate = self
+            .laws
+            .predict(design.diaphragm_radius, design.diaphragm_thickness);
+        let stem = self.stem(design, &plate);
         let terms = stem_terms(&stem);
         GridStem {
             problem: self,
@@ -271,7 +280,7 @@ impl FeasibilityChecks {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::problem::{DESIGN_VARIABLES, DesignVector, flight_problem};
+    use crate::design::problem::{DESIGN_VARIABLES, flight_problem};
 
     #[test]
     fn stem_and_radius_constraints_have_the_same_ratio_across_radii_and_stems() {
@@ -297,11 +306,7 @@ mod tests {
             for (i, values) in others.iter().enumerate() {
                 x[i + 1] = values[stem_index / 4usize.pow(i as u32) % 4];
             }
-            let design = DesignVector::from_slice(&x);
-            let plate = problem
-                .laws
-                .predict(design.diaphragm_radius, design.diaphragm_thickness);
-            let stem = problem.grid_stem(problem.stem(&design, &plate), &radii);
+            let stem = problem.grid_stem(&DesignVector::from_slice(&x), &radii);
             let mut at_stem = None;
             for k in 0..radii.len() {
                 let Ok(perf) = stem.evaluate(k) else {
