@@ -13,7 +13,9 @@
 //! ```
 //!
 //! Two step counts under callgrind give the instructions per step as a difference (the
-//! set-up cancels). Variants: `coupled:N`, `pressure_jump:N`, `plate:N`, `orifice:N`.
+//! set-up cancels). Variants: `coupled:N`, `pressure_jump:N`, `plate:N`, `orifice:N`, and
+//! `coupled_pair:N` (two Crook runs stepped alternately in one thread, time per actuator
+//! step: whether one run's step fills the other's stalls; measured slower, README "Speed").
 //!
 //! `cancellable_run` prices the cancellation poll: 10⁴ steps by
 //! `Actuator::run_cancellable` (a stop request read every `poll_interval` steps) against
@@ -264,6 +266,22 @@ fn count_steps(spec: &str) {
             let mut alone = OrificeAlone::new(n);
             let best = best_time_per_step(steps, || alone.step());
             println!("orifice N={n}: best {:.4} µs per step", best * 1e6);
+            return;
+        }
+        "coupled_pair" => {
+            // Two independent runs stepped alternately in one thread: one run's step
+            // can overlap the other's (no dependence between them), where a run's
+            // consecutive steps depend on each other. Time per actuator step.
+            let (mut a, drive) = crook_actuator(n, Environment::Coupled);
+            let (mut b, _) = crook_actuator(n, Environment::Coupled);
+            let best = best_time_per_step(steps, || {
+                a.step(&drive).expect("stable").jet_velocity
+                    + b.step(&drive).expect("stable").jet_velocity
+            });
+            println!(
+                "coupled_pair N={n}: best {:.4} µs per actuator step",
+                best * 1e6 / 2.0
+            );
             return;
         }
         _ => panic!("unknown variant {variant}"),
