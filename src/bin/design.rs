@@ -52,6 +52,9 @@ fn print_confirmation(
         "{}",
         confirmed::confirmation_summary(&problem.requirements, c)
     );
+    if let Some(note) = microjet::design::report::degenerate_note(&c.solution) {
+        println!("\nAt the confirmed optimum (the last corrected GP's duals): {note}");
+    }
     if let Some(l) = &r.local_search {
         println!("\n{}", confirmed::local_search_sentence(l, tolerance));
     }

@@ -179,7 +179,25 @@ pub fn constraints_markdown(sol: &DesignSolution) -> String {
             }
         );
     }
+    if let Some(note) = degenerate_note(sol) {
+        let _ = writeln!(s, "\n{note}");
+    }
     s
+}
+
+/// A sentence when the optimum's sensitivities are not unique
+/// ([`DualRank`](crate::design::problem::DualRank)), else None.
+pub fn degenerate_note(sol: &DesignSolution) -> Option<String> {
+    let d = sol.dual_rank;
+    (!d.unique()).then(|| {
+        format!(
+            "Degenerate vertex: {} constraints are active (model and trust-region ones \
+             included) but their gradients span only {} of the {} unknowns' directions, so \
+             the sensitivities are one member of a set of equally valid duals (the solver's \
+             choice, which moves with round-off); only combinations of them are determined.",
+            d.active, d.independent, d.unknowns
+        )
+    })
 }
 
 /// One sentence per active constraint: "relaxing X by 1 % buys y % velocity".
@@ -213,6 +231,9 @@ pub fn summary_text(sol: &DesignSolution) -> String {
             sig(c.sensitivity, 3),
             c.label
         );
+    }
+    if let Some(note) = degenerate_note(sol) {
+        let _ = writeln!(s, "  {note}");
     }
     s.push_str("\nInactive constraints (value / bound)\n");
     for c in sol

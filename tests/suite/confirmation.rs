@@ -289,6 +289,29 @@ fn slip_design_splits_its_gain_between_the_bound_and_the_slip() {
         "{relaxed} vs {}",
         k.velocity
     );
+    // The GP optimum is a plain vertex (as many independent active constraints as
+    // unknowns). At the sequential GP's fixed point both corrected velocity estimates equal
+    // the simulated velocity by construction, so both are active beside the others: more
+    // active constraints than unknowns, duals not unique, and the report says so.
+    let gp = r.solution.dual_rank;
+    assert!(gp.unique() && gp.active == gp.unknowns, "{gp:?}");
+    let fixed = c.solution.dual_rank;
+    assert!(
+        !fixed.unique() && fixed.active > fixed.unknowns,
+        "{fixed:?}"
+    );
+    for name in ["viscous_velocity", "inviscid_velocity"] {
+        assert!(
+            c.solution.constraint(name).is_some_and(|k| k.active),
+            "{name}"
+        );
+    }
+    let note = microjet::design::report::degenerate_note(&c.solution).expect("a note");
+    assert!(
+        note.contains(&format!("{} constraints are active", fixed.active)),
+        "{note}"
+    );
+    assert!(microjet::design::report::degenerate_note(&r.solution).is_none());
 }
 
 /// The `design` binary's slip option of `design_flight` (a Maxwell-slip wall, σ = 1,

@@ -272,7 +272,19 @@ impl DesignProblem {
                     active,
                 }
             })
+            .collect::<Vec<ConstraintReport>>();
+        let active_gradients: Vec<Vec<f64>> = self
+            .constraints
+            .iter()
+            .zip(&constraints)
+            .filter(|(_, r)| r.active)
+            .map(|(c, _)| c.gp.log_gradient(&sol.x))
             .collect();
+        let dual_rank = DualRank {
+            active: active_gradients.len(),
+            independent: rank(&active_gradients, sol.x.len()),
+            unknowns: sol.x.len(),
+        };
         Ok(DesignSolution {
             design,
             performance,
@@ -281,6 +293,7 @@ impl DesignProblem {
             gp_solves: solves,
             solver_iterations: sol.iterations,
             puff_time_model: self.requirements.puff_time,
+            dual_rank,
         })
     }
 
@@ -302,6 +315,21 @@ impl DesignProblem {
 }
 
 /// The problem of `experiments/design_flight.toml`, for the unit tests.
+/// The rank of `rows` (each of length `n`): singular values above
+/// [`DUAL_RANK_TOLERANCE`] × the largest.
+fn rank(rows: &[Vec<f64>], n: usize) -> usize {
+    if rows.is_empty() || n == 0 {
+        return 0;
+    }
+    let m = nalgebra::DMatrix::from_fn(rows.len(), n, |i, j| rows[i][j]);
+    let singular = m.singular_values();
+    let largest = singular.iter().copied().fold(0.0, f64::max);
+    singular
+        .iter()
+        .filter(|&&v| v > DUAL_RANK_TOLERANCE * largest)
+        .count()
+}
+
 #[cfg(test)]
 pub(crate) fn flight_problem() -> DesignProblem {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -334,5 +362,24 @@ fn check_slip_knudsen(r: &Requirements) -> Result<(), DesignError> {
 impl From<ModelError> for DesignError {
     fn from(e: ModelError) -> Self {
         DesignError::Model(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rank;
+
+    #[test]
+    fn the_rank_of_active_gradients_counts_independent_directions() {
+        let e = |v: [f64; 3]| v.to_vec();
+        // Three directions in three unknowns; a fourth row, their sum, adds none.
+        let rows = vec![e([1.0, 0.0, 0.0]), e([0.0, 2.0, 0.0]), e([0.5, 0.0, 3.0])];
+        assert_eq!(rank(&rows, 3), 3);
+        let mut four = rows.clone();
+        four.push(e([1.5, 2.0, 3.0]));
+        assert_eq!(rank(&four, 3), 3);
+        // Two parallel rows (a monomial and its square) are one direction.
+        assert_eq!(rank(&[e([1.0, -2.0, 0.5]), e([2.0, -4.0, 1.0])], 3), 1);
+        assert_eq!(rank(&[], 3), 0);
     }
 }

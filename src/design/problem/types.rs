@@ -299,6 +299,35 @@ pub struct DesignSolution {
     pub solver_iterations: u32,
     /// Puff-time model used.
     pub puff_time_model: PuffTimeModel,
+    /// Whether the sensitivities are determined ([`DualRank`]).
+    pub dual_rank: DualRank,
+}
+
+/// Whether an optimum's duals (its sensitivities) are unique. They are when the active
+/// constraints' gradients in ln x are linearly independent. With more active constraints
+/// than independent gradients (a degenerate vertex: say both velocity estimates active
+/// where they cross, beside as many other active constraints as there are sizes) the duals
+/// form a set; the solver returns one member, which one moves with round-off, and only
+/// combinations of them are determined (README, "Design optimiser").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct DualRank {
+    /// Active constraints of every kind (model and trust-region ones included).
+    pub active: usize,
+    /// The rank of their gradients (relative tolerance [`DUAL_RANK_TOLERANCE`]).
+    pub independent: usize,
+    /// The GP's variables (the sizes, U, and the puff-time bound when it is one).
+    pub unknowns: usize,
+}
+
+/// Singular values of the active constraints' gradient matrix below this fraction of the
+/// largest count as zero in [`DualRank`].
+pub const DUAL_RANK_TOLERANCE: f64 = 1e-9;
+
+impl DualRank {
+    /// True when each active constraint's dual is determined by itself.
+    pub fn unique(&self) -> bool {
+        self.independent == self.active
+    }
 }
 
 impl DesignSolution {
