@@ -15,7 +15,7 @@
 //! Two step counts under callgrind give the instructions per step as a difference (the
 //! set-up cancels). Variants: `coupled:N`, `pressure_jump:N`, `plate:N`, `orifice:N`, and
 //! `coupled_pair:N` (two Crook runs stepped alternately in one thread, time per actuator
-//! step: whether one run's step fills the other's stalls; measured slower, README "Speed").
+//! step: whether one run's step fills the other's stalls; measured no gain, README "Speed").
 //!
 //! `cancellable_run` prices the cancellation poll: 10⁴ steps by
 //! `Actuator::run_cancellable` (a stop request read every `poll_interval` steps) against
