@@ -192,10 +192,10 @@ pub fn degenerate_note(sol: &DesignSolution) -> Option<String> {
     (!d.unique()).then(|| {
         format!(
             "Degenerate vertex: {} constraints are active (model and trust-region ones \
-             included) but their gradients span only {} of the {} unknowns' directions, so \
+             included) for {} unknowns, and only {} of their gradients are independent, so \
              the sensitivities are one member of a set of equally valid duals (the solver's \
              choice, which moves with round-off); only combinations of them are determined.",
-            d.active, d.independent, d.unknowns
+            d.active, d.unknowns, d.independent
         )
     })
 }
