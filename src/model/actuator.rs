@@ -643,8 +643,6 @@ mod tests {
         }
     }
 
-    /// The branch-free test accepts exactly the steps the separate checks accepted, and a
-    /// refused step's error names the first failed check in their order.
     #[test]
     fn polls_fall_due_every_poll_interval_steps_from_the_first() {
         // N_d = 4, N_o = 3: the interval is its 4096 cap, so three intervals are quick.
@@ -668,6 +666,8 @@ mod tests {
         assert_eq!(due, [0, interval, 2 * interval, 3 * interval]);
     }
 
+    /// The branch-free test accepts exactly the steps the separate checks accepted, and a
+    /// refused step's error names the first failed check in their order.
     #[test]
     fn the_step_checks_accept_and_refuse_as_the_separate_checks_did() {
         let good = ends(1e-9, 1e5, 1e-12, 1e-6, 10.0);

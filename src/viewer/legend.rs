@@ -2,7 +2,7 @@
 //! hide the fewest data points (egui_plot's default, the upper right, sits over the
 //! Pareto fronts and the decaying responses, which run into that corner), and the text
 //! size: a legend with many entries in egui's body text can cover data in every corner of
-//! a small plot (Fig. 6 b, twelve entries in a third of the window), and then its small
+//! a small plot (Fig. 6 b, eleven entries in a third of the window), and then its small
 //! text is used where that uncovers data.
 //!
 //! The PNG renderer makes the same choice in pixels ([`crate::plot`]'s legend placement,

@@ -314,7 +314,6 @@ impl DesignProblem {
     }
 }
 
-/// The problem of `experiments/design_flight.toml`, for the unit tests.
 /// The rank of `rows` (each of length `n`): singular values above
 /// [`DUAL_RANK_TOLERANCE`] × the largest.
 fn rank(rows: &[Vec<f64>], n: usize) -> usize {
@@ -330,6 +329,7 @@ fn rank(rows: &[Vec<f64>], n: usize) -> usize {
         .count()
 }
 
+/// The problem of `experiments/design_flight.toml`, for the unit tests.
 #[cfg(test)]
 pub(crate) fn flight_problem() -> DesignProblem {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
