@@ -15,11 +15,19 @@
 //! Two step counts under callgrind give the instructions per step as a difference (the
 //! set-up cancels). Variants: `coupled:N`, `pressure_jump:N`, `plate:N`, `orifice:N`, and
 //! `coupled_pair:N` (two Crook runs stepped alternately in one thread, time per actuator
-//! step: whether one run's step fills the other's stalls; measured no gain, README "Speed").
+//! step; measured no gain, though a step is about ten times longer than the core's reorder
+//! window, so the two runs can only overlap at the seams: README "Speed").
+//!
+//! Around the fixed-step mode's timing the bench prints the core's state to stderr
+//! ([`probe`]: its clock and how many independent instructions it issues a cycle), so that
+//! a slow block can be told from a core shared with another tenant (`MICROJET_PROBE=off`
+//! leaves it out).
 //!
 //! `cancellable_run` prices the cancellation poll: 10⁴ steps by
 //! `Actuator::run_cancellable` (a stop request read every `poll_interval` steps) against
 //! the same steps in a bare `step` loop.
+
+mod probe;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group};
 use microjet::model::actuator::{Actuator, Environment, SimulationConfig};
@@ -303,9 +311,22 @@ fn count_steps(spec: &str) {
     );
 }
 
+/// The core's state to stderr (stdout keeps the timing first and the final state last);
+/// `MICROJET_PROBE=off` skips it (under callgrind, where it only costs time).
+fn report_core(when: &str) {
+    if std::env::var("MICROJET_PROBE").is_ok_and(|v| v == "off") {
+        return;
+    }
+    if let Some(state) = probe::core_state() {
+        eprintln!("{when}: {state}");
+    }
+}
+
 fn main() {
     if let Ok(spec) = std::env::var("MICROJET_STEPS") {
+        report_core("before");
         count_steps(&spec);
+        report_core("after");
         return;
     }
     benches();

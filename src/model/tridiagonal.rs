@@ -319,6 +319,38 @@ impl Twisted {
         middle_rhs * q - above * x_above - below * x_below
     }
 
+    /// [`Twisted::eliminate`] with a two-pair look-ahead: x̂_{p+1} comes from x̂_{p−1}
+    /// through the product of two pairs' ratios, so that the sweep's serial chain is a
+    /// multiply and an add every two pairs instead of every pair (the products hang off
+    /// it). It rounds the odd pairs differently from [`Twisted::eliminate`], at the ulp
+    /// level; it is for the slope's elimination, which waits for the whole back
+    /// substitution and is waited for by the commit, so its chain lies on the step's
+    /// critical path from N ≈ 40 pairs on.
+    #[inline(always)]
+    pub fn eliminate_lookahead(&self, x: &mut [Lanes], middle_rhs: f64) -> f64 {
+        let factors = &self.factors[..self.layout.pairs];
+        let x = &mut x[..factors.len()];
+        let mut x_prev = Lanes::default();
+        let even = factors.len() - factors.len() % 2;
+        let (factors, factor_rest) = factors.split_at(even);
+        let (x, x_rest) = x.split_at_mut(even);
+        for (f, x) in factors.chunks_exact(2).zip(x.chunks_exact_mut(2)) {
+            let ([q0, behind0, _, _], [q1, behind1, _, _]) = (f[0], f[1]);
+            let (t0, t1) = (x[0] * q0, x[1] * q1);
+            let x0 = t0 - behind0 * x_prev;
+            x_prev = (t1 - behind1 * t0) + (behind1 * behind0) * x_prev;
+            x[0] = x0;
+            x[1] = x_prev;
+        }
+        for (&[q, behind, _, _], x) in factor_rest.iter().zip(x_rest.iter_mut()) {
+            x_prev = *x * q - behind * x_prev;
+            *x = x_prev;
+        }
+        let [q, above, below] = self.middle;
+        let [x_above, x_below] = x_prev.to_array();
+        middle_rhs * q - above * x_above - below * x_below
+    }
+
     /// Back substitution from the middle row outwards, both halves together: turns the
     /// eliminated right-hand side in `x` into the solution, given the middle row's
     /// `x_middle`, and calls `visit(p, x_p)` for each pair as it is found (the pair next

@@ -171,15 +171,31 @@ mod tests {
         assert!((orifice.mean_velocity() - oracle.mean_velocity()).abs() <= 1e-13 * scale);
     }
 
-    #[test]
-    fn the_crook_device_agrees_with_the_oracle_at_every_step() {
+    /// The Crook device under its resonant sine.
+    fn crook_at_resonance() -> (Device, Waveform) {
         let device = Device::crook();
         let drive = Waveform::Sine {
             amplitude: device.reference_voltage(),
             frequency: 1364.0,
         };
+        (device, drive)
+    }
+
+    #[test]
+    fn the_crook_device_agrees_with_the_oracle_at_every_step() {
+        let (device, drive) = crook_at_resonance();
         let (jet, pressure) = compare(device, SimulationConfig::new(2.5e-6), drive, 10_000);
         println!("Crook: largest differences Ū {jet:e}, P_c {pressure:e} (relative)");
+    }
+
+    /// N_o = 80: the slope's elimination runs with the look-ahead (`LOOKAHEAD_PAIRS`).
+    #[test]
+    fn the_crook_device_on_a_long_grid_agrees_with_the_oracle_at_every_step() {
+        let (device, drive) = crook_at_resonance();
+        let mut config = SimulationConfig::new(2.5e-6);
+        config.orifice_nodes = 80;
+        let (jet, pressure) = compare(device, config, drive, 10_000);
+        println!("Crook, N_o = 80: largest differences Ū {jet:e}, P_c {pressure:e} (relative)");
     }
 
     #[test]

@@ -16,6 +16,20 @@ use super::{Orifice, OrificeLinearisation, OrificeStepInput, OrificeStepOutput, 
 use crate::model::lanes::Lanes;
 use crate::model::tridiagonal::{MiddleRow, PairLayout, PairRows};
 
+/// Pairs of rows from which the slope's elimination runs with a two-pair look-ahead
+/// ([`Twisted::eliminate_lookahead`](crate::model::tridiagonal::Twisted::eliminate_lookahead)).
+/// That sweep waits for the whole back substitution and the commit waits for it; on short
+/// grids it finishes under the pressure balance that runs beside it, and the look-ahead's
+/// extra products only cost. The threshold is where llvm-mca's Zen 3 model
+/// (`tools/step_cycles.py`) has the two cross: +6 % at N_o = 20, even at 40, −3 % at 50,
+/// −5 % at 80, −8 % at 320. Timed (best blocks in quiet spells, 2026-12-25): 0.2234 against
+/// 0.2222 µs at N = 20 (so not used there), −4.7 % at 80 (0.6650 → 0.6342 µs), −5.8 % at
+/// 320 (2.581 → 2.431 µs).
+/// From here on the slope rounds differently at the ulp level; its effect on the committed
+/// profile is (P − P_pred)·∂Δu/∂p, ~10⁻⁷ of u, so the final states of 2·10⁴ Crook steps
+/// at N = 80 are the same to the bit and at 320 move by 2e-12 relative.
+const LOOKAHEAD_PAIRS: usize = 24;
+
 /// The constant part of a pair of rows (one per lane, see [`PairLayout`]): the Laplacian
 /// stencil times Δt/2 towards the end of the matrix (negated: the matrix's entry), on the
 /// diagonal, and towards the middle (negated), s·m⁻²; the product of this pair's end
@@ -241,8 +255,13 @@ impl Orifice {
             });
         self.delta_middle = x_mid;
         let slope_mid_rhs = d.rhs(u[pairs], Lanes::splat(x_mid)).top();
-        // Independent of the balance that waits for `mean_slope`, so the two overlap.
-        self.slope_middle = self.system.eliminate(slope, slope_mid_rhs);
+        // Independent of the balance that waits for `mean_slope`, so the two overlap; on
+        // long grids its chain outlasts the balance, and the look-ahead halves it.
+        self.slope_middle = if pairs >= LOOKAHEAD_PAIRS {
+            self.system.eliminate_lookahead(slope, slope_mid_rhs)
+        } else {
+            self.system.eliminate(slope, slope_mid_rhs)
+        };
         let mean = mean.sum() + self.middle_mean(x_mid);
         let mean_slope = mean_slope.sum() + z_mid * slope_mid_rhs;
         self.pending = Pending::Linearised { mean, mean_slope };

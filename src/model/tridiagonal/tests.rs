@@ -164,6 +164,44 @@ fn both_right_hand_sides_match_dense_elimination_for_every_size() {
     }
 }
 
+/// The look-ahead elimination (two pairs per link of its chain) gives the plain one's
+/// eliminated right-hand side to round-off, for even and odd pair counts and for systems
+/// long enough for the orifice to use it.
+#[test]
+fn the_look_ahead_elimination_matches_the_plain_one() {
+    for m in (1..=40).chain([61, 99, 160, 641]) {
+        let first = rows(m, |f| (0.9 * f).cos() + 0.3);
+        let second = rows(m, |f| (0.4 * f).sin() - 0.5);
+        let mut t = Twisted::new(m);
+        solve(&mut t, &first, true);
+        let layout = t.layout();
+        let rhs = |p| pair_rows(&layout, &second, p).rhs;
+        let mut plain: Vec<Lanes> = (0..layout.pairs).map(rhs).collect();
+        let mut ahead = plain.clone();
+        let middle_rhs = second[layout.middle].3;
+        let (x_plain, x_ahead) = (
+            t.eliminate(&mut plain, middle_rhs),
+            t.eliminate_lookahead(&mut ahead, middle_rhs),
+        );
+        let scale = plain
+            .iter()
+            .flat_map(|x| x.to_array())
+            .fold(x_plain.abs(), |s, x| s.max(x.abs()));
+        assert!(
+            (x_plain - x_ahead).abs() <= 1e-14 * scale,
+            "m = {m}: middle"
+        );
+        for (p, (a, b)) in plain.iter().zip(&ahead).enumerate() {
+            for (a, b) in a.to_array().into_iter().zip(b.to_array()) {
+                assert!(
+                    (a - b).abs() <= 1e-14 * scale,
+                    "m = {m}, pair {p}: {a} vs {b}"
+                );
+            }
+        }
+    }
+}
+
 /// The Thomas algorithm in natural order, with the pivots as the continued fraction
 /// d_j = b_j − a_j·c_{j−1}/d_{j−1}: the reference for long systems.
 fn thomas(rows: &[Row]) -> Vec<f64> {
