@@ -14,7 +14,8 @@
 //!   dispatch width is six).
 //!
 //! A tenant on the sibling hardware thread takes issue slots, not latency: in a slow
-//! spell the chain's clock stays near 3 GHz while `int` drops from ≈ 4 to ≈ 2.3 a cycle.
+//! spell the chain's clock stays near 3 GHz (2.98 → 2.91 GHz, medians of 2026-12-25) while
+//! `int` drops from ≈ 3.95 to ≈ 2.5 a cycle.
 //! Only x86-64 has the kernels; elsewhere the probe reports nothing.
 
 use std::time::Instant;

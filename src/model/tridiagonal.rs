@@ -322,10 +322,11 @@ impl Twisted {
     /// [`Twisted::eliminate`] with a two-pair look-ahead: x̂_{p+1} comes from x̂_{p−1}
     /// through the product of two pairs' ratios, so that the sweep's serial chain is a
     /// multiply and an add every two pairs instead of every pair (the products hang off
-    /// it). It rounds the odd pairs differently from [`Twisted::eliminate`], at the ulp
-    /// level; it is for the slope's elimination, which waits for the whole back
-    /// substitution and is waited for by the commit, so its chain lies on the step's
-    /// critical path from N ≈ 40 pairs on.
+    /// it). It rounds the second pair of every two differently from [`Twisted::eliminate`],
+    /// at the ulp level; it is for the orifice's slope, whose elimination waits for the
+    /// whole back substitution and is waited for by the commit, so that on long grids its
+    /// chain lies on the step's critical path (from 24 pairs: `orifice::step`'s
+    /// `LOOKAHEAD_PAIRS`).
     #[inline(always)]
     pub fn eliminate_lookahead(&self, x: &mut [Lanes], middle_rhs: f64) -> f64 {
         let factors = &self.factors[..self.layout.pairs];
