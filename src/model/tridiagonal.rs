@@ -309,7 +309,19 @@ impl Twisted {
     pub fn eliminate(&self, x: &mut [Lanes], middle_rhs: f64) -> f64 {
         let factors = &self.factors[..self.layout.pairs];
         let x = &mut x[..factors.len()];
-        let mut x_prev = Lanes::default();
+        self.eliminate_rest(factors, x, Lanes::default(), middle_rhs)
+    }
+
+    /// The elimination pair by pair over `factors` and `x`, from the previous pair's
+    /// eliminated value `x_prev`, then the middle row; returns the middle row's solution.
+    #[inline(always)]
+    fn eliminate_rest(
+        &self,
+        factors: &[[Lanes; 4]],
+        x: &mut [Lanes],
+        mut x_prev: Lanes,
+        middle_rhs: f64,
+    ) -> f64 {
         for (&[q, behind, _, _], x) in factors.iter().zip(x.iter_mut()) {
             x_prev = *x * q - behind * x_prev;
             *x = x_prev;
@@ -343,13 +355,7 @@ impl Twisted {
             x[0] = x0;
             x[1] = x_prev;
         }
-        for (&[q, behind, _, _], x) in factor_rest.iter().zip(x_rest.iter_mut()) {
-            x_prev = *x * q - behind * x_prev;
-            *x = x_prev;
-        }
-        let [q, above, below] = self.middle;
-        let [x_above, x_below] = x_prev.to_array();
-        middle_rhs * q - above * x_above - below * x_below
+        self.eliminate_rest(factor_rest, x_rest, x_prev, middle_rhs)
     }
 
     /// Back substitution from the middle row outwards, both halves together: turns the
