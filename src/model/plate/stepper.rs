@@ -17,6 +17,17 @@
 //! [`PlateStepper::begin_step`] advances each pair's state as its forward substitution
 //! reaches it, one pass over the state instead of two. The accessors see the committed
 //! state either way (the same arithmetic on the fly while a commit is pending).
+//!
+//! On those grids the step's unloaded swept volume ∫(w^{n+1} − wⁿ)dA, the one value of the
+//! plate the pressure balance waits for, is also summed from the right-hand sides:
+//! aᵀ(A⁻¹r − wⁿ) = z_pᵀr − aᵀwⁿ, A symmetric and z_p = A⁻¹a the response to a unit pressure.
+//! The balance then waits for neither substitution, whose result only the next step needs:
+//! −5 % at N_d = N_o = 80 (best blocks 0.640 → 0.608 µs). On the eager grids, where every
+//! shipped study but Fig. 2 runs, the volume is still summed from the solved state: the
+//! other sum rounds differently (the difference of two terms ~50 times the result at the
+//! Crook device's Δt), and though it was 3 % faster at N = 20 (0.2221 → 0.2152 µs), the
+//! design studies' sequential GP turned that round-off into different iterates within its
+//! tolerance (simulation counts and fourth digits).
 
 use super::Plate;
 use crate::error::{Result, require_positive};
@@ -106,6 +117,39 @@ impl PairNode {
     fn rhs(&self) -> Lanes {
         self.twice_diag * self.w + self.two_m_over_dt * self.v
     }
+
+    /// The pair's share of the unloaded swept volume z_pᵀr − aᵀwⁿ for its right-hand side
+    /// `r` (see [`PlateStepper::begin_step`]).
+    #[inline(always)]
+    fn free_volume_term(&self, r: Lanes) -> Lanes {
+        self.pressure_response * r - self.area * self.w
+    }
+}
+
+/// ∫(w^{n+1} − wⁿ)dA of the unloaded part from the solved state (the eager grids' sum).
+/// Two pairs an iteration and the odd one by a branch, summed in pair order: a plain loop
+/// was compiled with a remainder loop ahead of the unrolled one, whose set-up cost more
+/// than it saved at these lengths.
+#[inline(always)]
+fn solved_free_volume(nodes: &[PairNode], middle: &PairNode) -> f64 {
+    let (pairs, odd) = nodes.as_chunks::<2>();
+    let mut volume = Lanes::default();
+    for [a, b] in pairs {
+        volume = (volume + a.area * a.free) + b.area * b.free;
+    }
+    // `if let`: a loop over the zero or one left would be compiled as a loop.
+    if let [node] = odd {
+        volume = volume + node.area * node.free;
+    }
+    (volume + middle.area * middle.free).sum()
+}
+
+/// Adds `term` to the first of three accumulators and rotates them: three chains of a third
+/// of the pairs each, and with the forward substitution unrolled by three pairs the
+/// accumulators come back to their registers every iteration.
+#[inline(always)]
+fn rotate_add([a, b, c]: [Lanes; 3], term: Lanes) -> [Lanes; 3] {
+    [b, c, a + term]
 }
 
 /// Crank–Nicolson time integration of the plate (see the module documentation).
@@ -298,40 +342,51 @@ impl PlateStepper {
         let nodes = &mut self.nodes[..];
         let slot = PairNode::free_mut;
         let store = |node: &mut PairNode, x| node.free = x - node.w;
+        if !self.lazy {
+            // An eager grid never has a commit pending.
+            let mut middle = self.middle.rhs().to_array();
+            let rhs = |node: &mut PairNode| node.rhs();
+            self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
+            self.middle.free = Lanes::from(middle) - self.middle.w;
+            self.free_volume = solved_free_volume(nodes, &self.middle);
+            return;
+        }
+        // On a lazy grid the unloaded volume comes from the right-hand sides (the module
+        // documentation): three accumulators, so that its chain is a third of the pairs.
+        let mut volume = [Lanes::default(); 3];
         let mut middle;
         match self.pending {
             Some(loads) => {
-                // Cleared here, not by a `take` before the match: the eager path then neither
-                // writes the option nor loads the loads.
+                // Cleared here, not by a `take` before the match: the path without one then
+                // neither writes the option nor loads the loads.
                 self.pending = None;
                 self.middle.advance(loads, two_over_dt);
-                middle = self.middle.rhs().to_array();
+                let r = self.middle.rhs();
+                volume[0] = self.middle.free_volume_term(r);
+                middle = r.to_array();
                 let rhs = |node: &mut PairNode| {
                     node.advance(loads, two_over_dt);
-                    node.rhs()
+                    let r = node.rhs();
+                    volume = rotate_add(volume, node.free_volume_term(r));
+                    r
                 };
                 self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
             }
             None => {
-                middle = self.middle.rhs().to_array();
-                let rhs = |node: &mut PairNode| node.rhs();
+                let r = self.middle.rhs();
+                volume[0] = self.middle.free_volume_term(r);
+                middle = r.to_array();
+                let rhs = |node: &mut PairNode| {
+                    let r = node.rhs();
+                    volume = rotate_add(volume, node.free_volume_term(r));
+                    r
+                };
                 self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
             }
         }
         self.middle.free = Lanes::from(middle) - self.middle.w;
-        // Two pairs an iteration and the odd one by a branch, summed in pair order: a plain
-        // loop was compiled with a remainder loop ahead of the unrolled one, whose set-up
-        // cost more than it saved at these lengths.
-        let (pairs, odd) = nodes.as_chunks::<2>();
-        let mut volume = Lanes::default();
-        for [a, b] in pairs {
-            volume = (volume + a.area * a.free) + b.area * b.free;
-        }
-        // `if let`: a loop over the zero or one left would be compiled as a loop.
-        if let [node] = odd {
-            volume = volume + node.area * node.free;
-        }
-        self.free_volume = (volume + self.middle.area * self.middle.free).sum();
+        let [a, b, c] = volume;
+        self.free_volume = ((a + b) + c).sum();
     }
 
     /// Swept volume at the end of the step for step-mean net pressure `pressure` (Pa)
