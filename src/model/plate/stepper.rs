@@ -22,12 +22,12 @@
 //! plate the pressure balance waits for, is also summed from the right-hand sides:
 //! aᵀ(A⁻¹r − wⁿ) = z_pᵀr − aᵀwⁿ, A symmetric and z_p = A⁻¹a the response to a unit pressure.
 //! The balance then waits for neither substitution, whose result only the next step needs:
-//! −5 % at N_d = N_o = 80 (best blocks 0.640 → 0.608 µs). On the eager grids, where every
-//! shipped study but Fig. 2 runs, the volume is still summed from the solved state: the
-//! other sum rounds differently (the difference of two terms ~50 times the result at the
-//! Crook device's Δt), and though it was 3 % faster at N = 20 (0.2221 → 0.2152 µs), the
-//! design studies' sequential GP turned that round-off into different iterates within its
-//! tolerance (simulation counts and fourth digits).
+//! −4.5 % coupled at N_d = N_o = 80 (best blocks 0.636 → 0.607 µs), 9–12 % for the plate alone.
+//! On the eager grids (N_d < 30), where every shipped study but Fig. 2 runs, the volume is
+//! still summed from the solved state: the other sum rounds differently (the difference of
+//! two terms ~50 times the result at the Crook device's Δt), and though it was 3 % faster at
+//! N = 20 (0.2221 → 0.2152 µs), the design studies' sequential GP turned that round-off into
+//! other iterates within its tolerance (simulation counts and fourth digits).
 
 use super::Plate;
 use crate::error::{Result, require_positive};
