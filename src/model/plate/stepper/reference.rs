@@ -3,14 +3,15 @@
 //! w^{n+1} − wⁿ in a third (after the solve, plain loops); now, on grids of
 //! [`super::LAZY_COMMIT_PAIRS`] pairs or more, the commit is applied as the next forward
 //! substitution reaches each pair, on every grid the offset by wⁿ is stored by the backward
-//! substitution, both substitutions are unrolled by three pairs, and the unloaded swept
-//! volume is summed from the right-hand sides (z_pᵀr − aᵀwⁿ) instead of from the solved
-//! w^{n+1} − wⁿ. The solve's arithmetic is the same, so in vacuum the profiles are the same
-//! to the last bit; the swept volume rounds differently, and through the cavity pressure
-//! so does every coupled value. This module's tests hold coupled, vacuum and ring-down
-//! runs of both within 1e-12 (`tests::TOLERANCE`) of the oracle at every step (relative to each
-//! quantity's excursion over the run), with eager and lazy commits, and check the volume
-//! identity itself.
+//! substitution, both substitutions are unrolled by three pairs, and on the lazy grids the
+//! unloaded swept volume is summed from the right-hand sides (z_pᵀr − aᵀwⁿ) instead of from
+//! the solved w^{n+1} − wⁿ. On the eager grids the arithmetic is the same, and this module's
+//! tests hold coupled, vacuum and ring-down runs equal to the oracle's to the last bit at
+//! every step. On the lazy grids the solve's arithmetic is the same (in vacuum the profiles
+//! are the oracle's to the bit) but the swept volume rounds differently, and through the
+//! cavity pressure so does every coupled value: there the tests hold every sample within
+//! 1e-12 of its scale and the profiles within 1e-11 (`tests::SAMPLE_TOLERANCE`,
+//! `tests::TOLERANCE`), and check the volume identity itself.
 //!
 //! A stepper uses the oracle when it is built inside [`with_reference`] (a thread-local
 //! request, so that an [`crate::model::actuator::Actuator`] built there gets one without a
@@ -247,8 +248,9 @@ mod tests {
 
     /// Runs a fast and an oracle actuator side by side (`prepare` applied to both first) and
     /// asserts that every sample agrees within [`SAMPLE_TOLERANCE`], and every
-    /// [`PROFILE_EVERY`] steps the plate's state within [`TOLERANCE`]. Returns the oracle's largest |centre deflection|, so that the
-    /// caller can check the run moved the plate.
+    /// [`PROFILE_EVERY`] steps the plate's state within [`TOLERANCE`]; on an eager grid, that
+    /// all of them are the same to the bit. Returns the oracle's largest |centre deflection|,
+    /// so that the caller can check the run moved the plate.
     fn compare(
         device: Device,
         config: SimulationConfig,
@@ -279,6 +281,12 @@ mod tests {
         }
         let end = assert_states_agree(fast.plate(), oracle.plate(), &mut scales, "the end");
         worst = worst.max(end);
+        if !fast.plate().lazy {
+            assert_eq!(
+                worst, 0.0,
+                "an eager grid's run is the oracle's bit for bit"
+            );
+        }
         println!("largest relative difference from the oracle: {worst:e}");
         largest
     }
@@ -412,7 +420,13 @@ mod tests {
                 s.commit(50.0 * (0.2 * k as f64).cos(), 3.0);
             }
         }
-        assert_states_agree(&fast, &oracle, &mut [0.0; 2], &format!("{nodes} nodes"));
+        let worst = assert_states_agree(&fast, &oracle, &mut [0.0; 2], &format!("{nodes} nodes"));
+        if !fast.lazy {
+            assert_eq!(
+                worst, 0.0,
+                "{nodes} nodes: an eager grid is the oracle's bit for bit"
+            );
+        }
         assert!(fast.centre_deflection() != 0.0);
     }
 }
