@@ -123,6 +123,17 @@ mod tests {
         x.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
     }
 
+    /// Asserts that `gap` is within `tolerance` of `scale` (`what` names the value, built only
+    /// on failure); returns the gap relative to the scale.
+    fn held(gap: f64, scale: f64, tolerance: f64, what: impl Fn() -> String) -> f64 {
+        assert!(
+            gap <= tolerance * scale,
+            "{}: differs by {gap:e} (scale {scale:e})",
+            what()
+        );
+        if scale > 0.0 { gap / scale } else { 0.0 }
+    }
+
     /// Asserts that two profiles agree within [`TOLERANCE`] of `scale`; returns the largest
     /// difference relative to it.
     fn assert_profiles_agree(fast: &[f64], oracle: &[f64], scale: f64, what: &str) -> f64 {
@@ -130,11 +141,7 @@ mod tests {
             .iter()
             .zip(oracle)
             .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
-        assert!(
-            gap <= TOLERANCE * scale,
-            "{what}: differs by {gap:e} (largest value {scale:e})"
-        );
-        if scale > 0.0 { gap / scale } else { 0.0 }
+        held(gap, scale, TOLERANCE, || what.to_string())
     }
 
     /// Asserts that two steppers' observable states agree within [`TOLERANCE`]: the
@@ -170,13 +177,10 @@ mod tests {
             ));
         for (x, y, scale, name) in scalars {
             let gap = (x - y).abs();
-            assert!(
-                gap <= TOLERANCE * scale,
-                "{what}: {name} {x:e} vs oracle {y:e}"
-            );
-            if scale > 0.0 {
-                worst = worst.max(gap / scale);
-            }
+            let relative = held(gap, scale, TOLERANCE, || {
+                format!("{what}: {name} {x:e} vs oracle {y:e}")
+            });
+            worst = worst.max(relative);
         }
         worst
     }
@@ -234,13 +238,10 @@ mod tests {
                     _ => self.range[i],
                 };
                 let gap = (x - y).abs();
-                assert!(
-                    gap <= SAMPLE_TOLERANCE * scale,
-                    "step {step}: {name} {x:e} vs oracle {y:e} (scale {scale:e})"
-                );
-                if scale > 0.0 {
-                    worst = worst.max(gap / scale);
-                }
+                let relative = held(gap, scale, SAMPLE_TOLERANCE, || {
+                    format!("step {step}: {name} {x:e} vs oracle {y:e}")
+                });
+                worst = worst.max(relative);
             }
             worst
         }
