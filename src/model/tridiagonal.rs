@@ -374,6 +374,41 @@ impl Twisted {
         }
     }
 
+    /// [`Twisted::substitute`] with a two-pair look-ahead: outwards from the middle, pair p's
+    /// value comes from pair p+2's as x_p = (x̂_p − a_p x̂_{p+1}) + (a_p a_{p+1})·x_{p+2}, one
+    /// multiply and one add in the chain every two pairs instead of two of each, x_{p+1} from
+    /// x_{p+2} beside it (a pair next to the middle left over by an odd count goes first, on
+    /// its own). The same solution to rounding; `visit` sees each pair once, the two of a
+    /// step outer one last.
+    #[inline(always)]
+    pub fn substitute_lookahead(
+        &self,
+        x: &mut [Lanes],
+        x_middle: f64,
+        mut visit: impl FnMut(usize, Lanes),
+    ) {
+        let factors = &self.factors[..self.layout.pairs];
+        let x = &mut x[..factors.len()];
+        let even = factors.len() - factors.len() % 2;
+        let (factors, factor_rest) = factors.split_at(even);
+        let (x, x_rest) = x.split_at_mut(even);
+        let mut x_next = Lanes::splat(x_middle);
+        if let ([[_, _, ahead, _]], [x]) = (factor_rest, x_rest) {
+            x_next = *x - *ahead * x_next;
+            *x = x_next;
+            visit(even, x_next);
+        }
+        let pairs = factors.chunks_exact(2).zip(x.chunks_exact_mut(2));
+        for (k, (f, x)) in pairs.enumerate().rev() {
+            let (a_lo, a_hi) = (f[0][2], f[1][2]);
+            let x_hi = x[1] - a_hi * x_next;
+            x_next = (x[0] - a_lo * x[1]) + (a_lo * a_hi) * x_next;
+            (x[0], x[1]) = (x_next, x_hi);
+            visit(2 * k + 1, x_hi);
+            visit(2 * k, x_next);
+        }
+    }
+
     /// [`Twisted::substitute`] after [`Twisted::factor_eliminate_adjoint`], with the
     /// adjoint's second sweep beside it (an independent chain): calls `visit(p, x_p, z_p)`,
     /// z = A⁻ᵀw for the factorisation's weights w.

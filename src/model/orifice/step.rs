@@ -28,6 +28,15 @@ use crate::model::tridiagonal::{MiddleRow, PairLayout, PairRows};
 /// From here on the slope rounds differently at the ulp level; its effect on the committed
 /// profile is (P − P_pred)·∂Δu/∂p, ~10⁻⁷ of u, so the final states of 2·10⁴ Crook steps
 /// at N = 80 are the same to the bit and at 320 move by 2e-12 relative.
+///
+/// From the same size the commit's slope back substitution runs with the look-ahead too
+/// ([`Twisted::substitute_lookahead`](crate::model::tridiagonal::Twisted::substitute_lookahead)):
+/// the next step's factorisation starts at the ends, which that sweep reaches last. The model
+/// put it slower (1 932 against 1 912 cycles at N = 80); timed (best blocks and medians of the
+/// probe's quiet runs, 2026-12-25) it was 1.6–2.2 % faster at 80 (0.6136 → 0.6035 µs,
+/// 0.6302 → 0.6162 µs) and 3.7 % at 320 (2.3212 → 2.2359 µs, medians 2.411 → 2.329 µs), for
+/// 162 more instructions at 80. The final state of 2·10⁴ Crook steps at N = 80 is again the same to the bit; at 320 Ū
+/// moves by 1.1e-12 relative.
 const LOOKAHEAD_PAIRS: usize = 24;
 
 /// The constant part of a pair of rows (one per lane, see [`PairLayout`]): the Laplacian
@@ -298,8 +307,13 @@ impl Orifice {
         };
         if matches!(self.pending, Pending::Linearised { .. }) {
             // The slope's back substitution, fused with the update.
-            self.system
-                .substitute(&mut self.slope, self.slope_middle, write);
+            if pairs >= LOOKAHEAD_PAIRS {
+                self.system
+                    .substitute_lookahead(&mut self.slope, self.slope_middle, write);
+            } else {
+                self.system
+                    .substitute(&mut self.slope, self.slope_middle, write);
+            }
         } else {
             (0..pairs).for_each(|p| write(p, Lanes::default()));
         }

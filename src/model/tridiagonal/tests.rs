@@ -202,6 +202,52 @@ fn the_look_ahead_elimination_matches_the_plain_one() {
     }
 }
 
+#[test]
+fn the_look_ahead_substitution_matches_the_plain_one() {
+    for m in (1..=40).chain([61, 99, 160, 641]) {
+        let first = rows(m, |f| (0.9 * f).cos() + 0.3);
+        let second = rows(m, |f| (0.4 * f).sin() - 0.5);
+        let mut t = Twisted::new(m);
+        solve(&mut t, &first, true);
+        let layout = t.layout();
+        let rhs = |p| pair_rows(&layout, &second, p).rhs;
+        let mut plain: Vec<Lanes> = (0..layout.pairs).map(rhs).collect();
+        let x_middle = t.eliminate(&mut plain, second[layout.middle].3);
+        let mut ahead = plain.clone();
+        let (mut seen_plain, mut seen_ahead) = (vec![None; layout.pairs], vec![None; layout.pairs]);
+        t.substitute(&mut plain, x_middle, |p, x| {
+            seen_plain[p] = Some(x.to_array())
+        });
+        t.substitute_lookahead(&mut ahead, x_middle, |p, x| {
+            assert!(seen_ahead[p].is_none(), "m = {m}: pair {p} visited twice");
+            seen_ahead[p] = Some(x.to_array());
+        });
+        let scale = plain
+            .iter()
+            .flat_map(|x| x.to_array())
+            .fold(x_middle.abs(), |s, x| s.max(x.abs()));
+        for (p, (a, b)) in plain.iter().zip(&ahead).enumerate() {
+            let visited = seen_ahead[p].expect("every pair visited");
+            assert_eq!(
+                visited,
+                b.to_array(),
+                "m = {m}, pair {p}: the visit sees the value"
+            );
+            let plain_pair = a
+                .to_array()
+                .into_iter()
+                .zip(seen_plain[p].expect("visited"));
+            for ((a, a_seen), b) in plain_pair.zip(b.to_array()) {
+                assert_eq!(a, a_seen);
+                assert!(
+                    (a - b).abs() <= 1e-14 * scale,
+                    "m = {m}, pair {p}: {a} vs {b}"
+                );
+            }
+        }
+    }
+}
+
 /// The Thomas algorithm in natural order, with the pivots as the continued fraction
 /// d_j = b_j − a_j·c_{j−1}/d_{j−1}: the reference for long systems.
 fn thomas(rows: &[Row]) -> Vec<f64> {
