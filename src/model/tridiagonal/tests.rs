@@ -164,21 +164,32 @@ fn both_right_hand_sides_match_dense_elimination_for_every_size() {
     }
 }
 
+/// The long systems the look-ahead tests run besides every size up to 40 rows (every pair
+/// count up to 20, even and odd): long enough for the orifice to use the look-ahead.
+const LOOK_AHEAD_SIZES: [usize; 4] = [61, 99, 160, 641];
+
+/// A factored m-row system and a second right-hand side in pair layout with its middle
+/// row's, for the look-ahead tests.
+fn factored_with_second_rhs(m: usize) -> (Twisted, Vec<Lanes>, f64) {
+    let first = rows(m, |f| (0.9 * f).cos() + 0.3);
+    let second = rows(m, |f| (0.4 * f).sin() - 0.5);
+    let mut t = Twisted::new(m);
+    solve(&mut t, &first, true);
+    let layout = t.layout();
+    let rhs = (0..layout.pairs)
+        .map(|p| pair_rows(&layout, &second, p).rhs)
+        .collect();
+    (t, rhs, second[layout.middle].3)
+}
+
 /// The look-ahead elimination (two pairs per link of its chain) gives the plain one's
 /// eliminated right-hand side to round-off, for even and odd pair counts and for systems
 /// long enough for the orifice to use it.
 #[test]
 fn the_look_ahead_elimination_matches_the_plain_one() {
-    for m in (1..=40).chain([61, 99, 160, 641]) {
-        let first = rows(m, |f| (0.9 * f).cos() + 0.3);
-        let second = rows(m, |f| (0.4 * f).sin() - 0.5);
-        let mut t = Twisted::new(m);
-        solve(&mut t, &first, true);
-        let layout = t.layout();
-        let rhs = |p| pair_rows(&layout, &second, p).rhs;
-        let mut plain: Vec<Lanes> = (0..layout.pairs).map(rhs).collect();
+    for m in (1..=40).chain(LOOK_AHEAD_SIZES) {
+        let (t, mut plain, middle_rhs) = factored_with_second_rhs(m);
         let mut ahead = plain.clone();
-        let middle_rhs = second[layout.middle].3;
         let (x_plain, x_ahead) = (
             t.eliminate(&mut plain, middle_rhs),
             t.eliminate_lookahead(&mut ahead, middle_rhs),
@@ -202,17 +213,14 @@ fn the_look_ahead_elimination_matches_the_plain_one() {
     }
 }
 
+/// [`Twisted::substitute_lookahead`] gives [`Twisted::substitute`]'s solution to round-off
+/// and visits every pair once, with the value it stores.
 #[test]
 fn the_look_ahead_substitution_matches_the_plain_one() {
-    for m in (1..=40).chain([61, 99, 160, 641]) {
-        let first = rows(m, |f| (0.9 * f).cos() + 0.3);
-        let second = rows(m, |f| (0.4 * f).sin() - 0.5);
-        let mut t = Twisted::new(m);
-        solve(&mut t, &first, true);
+    for m in (1..=40).chain(LOOK_AHEAD_SIZES) {
+        let (t, mut plain, middle_rhs) = factored_with_second_rhs(m);
         let layout = t.layout();
-        let rhs = |p| pair_rows(&layout, &second, p).rhs;
-        let mut plain: Vec<Lanes> = (0..layout.pairs).map(rhs).collect();
-        let x_middle = t.eliminate(&mut plain, second[layout.middle].3);
+        let x_middle = t.eliminate(&mut plain, middle_rhs);
         let mut ahead = plain.clone();
         let (mut seen_plain, mut seen_ahead) = (vec![None; layout.pairs], vec![None; layout.pairs]);
         t.substitute(&mut plain, x_middle, |p, x| {
