@@ -378,8 +378,8 @@ impl Twisted {
     /// value comes from pair p+2's as x_p = (x̂_p − a_p x̂_{p+1}) + (a_p a_{p+1})·x_{p+2}, one
     /// multiply and one add in the chain every two pairs instead of two of each, x_{p+1} from
     /// x_{p+2} beside it (a pair next to the middle left over by an odd count goes first, on
-    /// its own). The same solution to rounding; `visit` sees each pair once, the two of a
-    /// step outer one last.
+    /// its own). The same solution to rounding; `visit` sees each pair once, of each two the
+    /// inner one first.
     #[inline(always)]
     pub fn substitute_lookahead(
         &self,

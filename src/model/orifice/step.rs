@@ -35,8 +35,8 @@ use crate::model::tridiagonal::{MiddleRow, PairLayout, PairRows};
 /// put it slower (1 932 against 1 912 cycles at N = 80); timed (best blocks and medians of the
 /// probe's quiet runs, 2026-12-25) it was 1.6–2.2 % faster at 80 (0.6136 → 0.6035 µs,
 /// 0.6302 → 0.6162 µs) and 3.7 % at 320 (2.3212 → 2.2359 µs, medians 2.411 → 2.329 µs), for
-/// 162 more instructions at 80. The final state of 2·10⁴ Crook steps at N = 80 is again the same to the bit; at 320 Ū
-/// moves by 1.1e-12 relative.
+/// 162 more instructions at 80. The final state of 2·10⁴ Crook steps at N = 80 is again the
+/// same to the bit; at 320 Ū moves by 1.1e-12 relative.
 const LOOKAHEAD_PAIRS: usize = 24;
 
 /// The constant part of a pair of rows (one per lane, see [`PairLayout`]): the Laplacian
