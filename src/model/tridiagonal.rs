@@ -123,6 +123,9 @@ pub struct Twisted {
     middle_adjoint: f64,
 }
 
+/// Pairs' factors with their values (see [`Twisted::in_twos`]).
+type FactorsAndValues<'a> = (&'a [[Lanes; 4]], &'a mut [Lanes]);
+
 /// The running values of [`Twisted::factor`]'s sweep: the continuant θ_p and θ_{p−1}, the
 /// last pair's entries towards the middle over its pivots, its eliminated right-hand side,
 /// the adjoint's y and the last reciprocal pivots.
@@ -331,6 +334,19 @@ impl Twisted {
         middle_rhs * q - above * x_above - below * x_below
     }
 
+    /// The factors and `x` cut to the pairs and split for the look-ahead sweeps: an even
+    /// number of pairs from the ends, and the pair next to the middle that an odd count
+    /// leaves over (none for an even one).
+    #[inline(always)]
+    fn in_twos<'a>(&'a self, x: &'a mut [Lanes]) -> (FactorsAndValues<'a>, FactorsAndValues<'a>) {
+        let factors = &self.factors[..self.layout.pairs];
+        let x = &mut x[..factors.len()];
+        let even = factors.len() - factors.len() % 2;
+        let (factors, factor_rest) = factors.split_at(even);
+        let (x, x_rest) = x.split_at_mut(even);
+        ((factors, x), (factor_rest, x_rest))
+    }
+
     /// [`Twisted::eliminate`] with a two-pair look-ahead: x̂_{p+1} comes from x̂_{p−1}
     /// through the product of two pairs' ratios, so that the sweep's serial chain is a
     /// multiply and an add every two pairs instead of every pair (the products hang off
@@ -341,12 +357,8 @@ impl Twisted {
     /// `LOOKAHEAD_PAIRS`).
     #[inline(always)]
     pub fn eliminate_lookahead(&self, x: &mut [Lanes], middle_rhs: f64) -> f64 {
-        let factors = &self.factors[..self.layout.pairs];
-        let x = &mut x[..factors.len()];
+        let ((factors, x), (factor_rest, x_rest)) = self.in_twos(x);
         let mut x_prev = Lanes::default();
-        let even = factors.len() - factors.len() % 2;
-        let (factors, factor_rest) = factors.split_at(even);
-        let (x, x_rest) = x.split_at_mut(even);
         for (f, x) in factors.chunks_exact(2).zip(x.chunks_exact_mut(2)) {
             let ([q0, behind0, _, _], [q1, behind1, _, _]) = (f[0], f[1]);
             let (t0, t1) = (x[0] * q0, x[1] * q1);
@@ -387,16 +399,12 @@ impl Twisted {
         x_middle: f64,
         mut visit: impl FnMut(usize, Lanes),
     ) {
-        let factors = &self.factors[..self.layout.pairs];
-        let x = &mut x[..factors.len()];
-        let even = factors.len() - factors.len() % 2;
-        let (factors, factor_rest) = factors.split_at(even);
-        let (x, x_rest) = x.split_at_mut(even);
+        let ((factors, x), (factor_rest, x_rest)) = self.in_twos(x);
         let mut x_next = Lanes::splat(x_middle);
         if let ([[_, _, ahead, _]], [x]) = (factor_rest, x_rest) {
             x_next = *x - *ahead * x_next;
             *x = x_next;
-            visit(even, x_next);
+            visit(factors.len(), x_next);
         }
         let pairs = factors.chunks_exact(2).zip(x.chunks_exact_mut(2));
         for (k, (f, x)) in pairs.enumerate().rev() {

@@ -353,36 +353,33 @@ impl PlateStepper {
         }
         // On a lazy grid the unloaded volume comes from the right-hand sides (the module
         // documentation): three accumulators, so that its chain is a third of the pairs.
-        let mut volume = [Lanes::default(); 3];
-        let mut middle;
-        match self.pending {
-            Some(loads) => {
-                // Cleared here, not by a `take` before the match: the path without one then
-                // neither writes the option nor loads the loads.
-                self.pending = None;
-                self.middle.advance(loads, two_over_dt);
-                let r = self.middle.rhs();
-                volume[0] = self.middle.free_volume_term(r);
-                middle = r.to_array();
-                let rhs = |node: &mut PairNode| {
-                    node.advance(loads, two_over_dt);
-                    let r = node.rhs();
-                    volume = rotate_add(volume, node.free_volume_term(r));
-                    r
-                };
-                self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
-            }
-            None => {
-                let r = self.middle.rhs();
-                volume[0] = self.middle.free_volume_term(r);
-                middle = r.to_array();
-                let rhs = |node: &mut PairNode| {
-                    let r = node.rhs();
-                    volume = rotate_add(volume, node.free_volume_term(r));
-                    r
-                };
-                self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
-            }
+        let pending = self.pending.take();
+        if let Some(loads) = pending {
+            self.middle.advance(loads, two_over_dt);
+        }
+        let r = self.middle.rhs();
+        let mut volume = [
+            self.middle.free_volume_term(r),
+            Lanes::default(),
+            Lanes::default(),
+        ];
+        let mut middle = r.to_array();
+        // Two loops, so that neither tests for the pending loads at every pair.
+        if let Some(loads) = pending {
+            let rhs = |node: &mut PairNode| {
+                node.advance(loads, two_over_dt);
+                let r = node.rhs();
+                volume = rotate_add(volume, node.free_volume_term(r));
+                r
+            };
+            self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
+        } else {
+            let rhs = |node: &mut PairNode| {
+                let r = node.rhs();
+                volume = rotate_add(volume, node.free_volume_term(r));
+                r
+            };
+            self.solver.solve_with(nodes, &mut middle, rhs, slot, store);
         }
         self.middle.free = Lanes::from(middle) - self.middle.w;
         let [a, b, c] = volume;
