@@ -123,6 +123,11 @@ mod tests {
         x.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
     }
 
+    /// |x| of a profile, node by node (for ∫|w|dA).
+    fn abs(x: &[f64]) -> Vec<f64> {
+        x.iter().map(|x| x.abs()).collect()
+    }
+
     /// Asserts that `gap` is within `tolerance` of `scale` (`what` names the value, built only
     /// on failure); returns the gap relative to the scale.
     fn held(gap: f64, scale: f64, tolerance: f64, what: impl Fn() -> String) -> f64 {
@@ -158,7 +163,6 @@ mod tests {
     ) -> f64 {
         let ((w, v, [c, vol, rate]), (w_o, v_o, [c_o, vol_o, rate_o])) =
             (observed(fast), observed(oracle));
-        let abs = |x: &[f64]| x.iter().map(|x| x.abs()).collect::<Vec<f64>>();
         let two_over_dt = 2.0 / oracle.dt();
         scales[0] = scales[0].max(largest(&w_o));
         scales[1] = scales[1].max(oracle.plate().swept_volume(&abs(&w_o)));
@@ -370,7 +374,6 @@ mod tests {
                 let free = layout.natural(s.nodes.iter().map(|n| n.free), s.middle.free);
                 let (w, _) = s.committed();
                 let w = layout.natural(w.map(|(w, _)| w), s.middle.w);
-                let abs = |x: &[f64]| x.iter().map(|x| x.abs()).collect::<Vec<f64>>();
                 let scale = s.plate().swept_volume(&abs(&w)) + s.plate().swept_volume(&abs(&free));
                 let gap = (s.free_volume - s.plate().swept_volume(&free)).abs();
                 assert!(
